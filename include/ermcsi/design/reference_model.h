@@ -1,0 +1,49 @@
+// The decoupled linear reference model of eq. (6), section III-B and IV-B:
+//   x̄' = Ā x̄ + B̄ r,  Ā = diag(Ā_1..Ā_m) with canonical blocks, B̄ = diag(b̄_1..b̄_m).
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <vector>
+
+#include "ermcsi/core/status.h"
+
+namespace ermcsi {
+
+/// How one joint's n-th order block Ā_i is given. Exactly one of settling_time, wn, coeffs.
+struct JointModelSpec {
+  std::optional<double> settling_time;  ///< t_s in s, (0, inf); n = 2 only; ω_n = 4/t_s (IV-B)
+  std::optional<double> wn;             ///< ω_n in rad/s, (0, inf); n = 2 only
+  double zeta = 1.0;                    ///< damping ratio ζ, (0, inf); with settling_time or wn
+  /// [ā_1, …, ā_n]: characteristic polynomial sⁿ + ā_n sⁿ⁻¹ + … + ā_1 (any n >= 1).
+  std::vector<double> coeffs;
+};
+
+/// Options of build_reference_model.
+struct ReferenceModelOptions {
+  int dof = 2;    ///< m, number of joints, [1, 64]
+  int order = 2;  ///< n, order of each joint block, [1, 16]
+  /// One spec for all joints, or one per joint (size dof). Ignored when `abar` is set.
+  std::vector<JointModelSpec> joints = {JointModelSpec{0.3, std::nullopt, 1.0, {}}};
+  /// A full Hurwitz Ā of size mn x mn for coupled models (overrides `joints`).
+  std::optional<Eigen::MatrixXd> abar;
+
+  Status Validate() const;
+};
+
+/// The built model; const once built.
+struct ReferenceModel {
+  int dof = 0;
+  int order = 0;
+  Eigen::MatrixXd Abar;  ///< mn x mn, eq. (6)
+  Eigen::MatrixXd Bbar;  ///< mn x m, eq. (6): b̄_i = ā_i1 (unit DC gain per joint)
+  Eigen::MatrixXd B_E;   ///< mn x m, diag(b0..b0), b0 = [0..0 1]ᵀ (section III-A)
+  /// Per joint, for n = 2 models given by t_s or ω_n: ω_n and ζ (empty otherwise).
+  std::vector<double> wn, zeta;
+};
+
+/// Builds and validates the model: refuses non-Hurwitz Ā (naming the eigenvalue), ζ <= 0,
+/// t_s <= 0, size mismatches.
+Expected<ReferenceModel> build_reference_model(const ReferenceModelOptions& options);
+
+}  // namespace ermcsi

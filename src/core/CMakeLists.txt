@@ -1,0 +1,3 @@
+ermcsi_stage(core
+  SOURCES checks.cpp parse.cpp file_io.cpp
+  DEPS Eigen3::Eigen fmt::fmt)

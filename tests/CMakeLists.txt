@@ -1,0 +1,31 @@
+include(Catch)
+
+# One test executable per stage: tests/<stage>/*.cpp linked against that stage only, so a stage's
+# tests build even while a later stage is broken. CLI end-to-end tests live in tests/cli.
+function(ermcsi_stage_tests stage)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${stage} ${sources})
+  target_link_libraries(test_${stage} PRIVATE ermcsi_${stage} Catch2::Catch2WithMain)
+  target_include_directories(test_${stage} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${stage} PRIVATE
+    ERMCSI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ERMCSI_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
+  catch_discover_tests(test_${stage} TEST_PREFIX "${stage}: "
+                       PROPERTIES LABELS ${stage})
+endfunction()
+
+foreach(stage IN LISTS ERMCSI_STAGES ITEMS cli)
+  ermcsi_stage_tests(${stage})
+endforeach()
+# The CLI tests drive the real executables, so those must be built first.
+if(TARGET test_cli)
+  target_link_libraries(test_cli PRIVATE ermcsi)
+  foreach(tool ermcsi-design ermcsi-verify ermcsi-tune)
+    if(TARGET ${tool})
+      add_dependencies(test_cli ${tool})
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,84 @@
+#include "cli_common.h"
+
+#include <fmt/format.h>
+
+#include <clocale>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+
+namespace ermcsi::cli {
+
+int exit_code_for(const Error& error) {
+  switch (error.code) {
+    case ErrorCode::kInvalidInput:
+    case ErrorCode::kIoError: return kExitBadInput;
+    case ErrorCode::kInterrupted: return kExitInterrupted;
+    case ErrorCode::kNumericalFailure:
+    case ErrorCode::kTimeLimit: return kExitVerificationFailed;
+  }
+  return kExitBadInput;
+}
+
+int report_error(const std::string& tool, const Error& error) {
+  std::string line = error.message;
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::fprintf(stderr, "%s: error: %s\n", tool.c_str(), line.c_str());
+  return exit_code_for(error);
+}
+
+namespace {
+std::string shell_quote(const std::string& arg) {
+  const bool plain = !arg.empty() && arg.find_first_not_of(
+                                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                         "0123456789-_=./,:+@%") == std::string::npos;
+  if (plain) return arg;
+  std::string q = "'";
+  for (char c : arg) {
+    if (c == '\'')
+      q += "'\\''";
+    else
+      q += c;
+  }
+  return q + "'";
+}
+}  // namespace
+
+std::string command_line(int argc, char** argv) {
+  std::string line = argc > 0 ? std::filesystem::path(argv[0]).filename().string() : "ermcsi";
+  for (int i = 1; i < argc; ++i) line += " " + shell_quote(argv[i]);
+  return line;
+}
+
+int run_main(const std::string& tool, CLI::App& app, int argc, char** argv,
+             const std::function<int()>& body) {
+  std::setlocale(LC_ALL, "C");  // numbers are parsed and printed with '.' everywhere
+  try {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+      return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+      std::string what = e.what();
+      for (char& c : what)
+        if (c == '\n') c = ' ';
+      std::fprintf(stderr, "%s: error: %s (see %s --help)\n", tool.c_str(), what.c_str(),
+                   tool.c_str());
+      return kExitBadInput;
+    }
+    return body();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: error: out of memory\n", tool.c_str());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", tool.c_str(), e.what());
+    return kExitVerificationFailed;
+  }
+}
+
+}  // namespace ermcsi::cli

@@ -1,0 +1,37 @@
+// Shared plumbing of the three CLIs: exit codes, one-line errors, the regeneration command
+// recorded in reports, and a main() wrapper that turns every exception into a clean exit.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "ermcsi/core/status.h"
+
+namespace ermcsi::cli {
+
+/// Exit codes of every tool.
+enum ExitCode : int {
+  kExitOk = 0,                  ///< success; every verification passed
+  kExitVerificationFailed = 1,  ///< ran fine, but a verification said no (e.g. not SPR / not OSP)
+  kExitBadInput = 2,            ///< bad flag, file or value; nothing was written
+  kExitInterrupted = 130,       ///< Ctrl-C; what was done is saved
+};
+
+/// Maps an error to the tool's exit code.
+int exit_code_for(const Error& error);
+
+/// Prints "<tool>: error: <message>" on stderr as one line and returns the exit code.
+int report_error(const std::string& tool, const Error& error);
+
+/// The command line as the user typed it, shell-quoted, with the program's base name
+/// (e.g. "ermcsi-design synthesize --dof 3"); reports cite it as the regeneration command.
+std::string command_line(int argc, char** argv);
+
+/// Runs `body` (which sets up and parses `app` and does the work), mapping CLI11 parse errors
+/// to exit 2 and any escaping exception to a one-line message (exit 2 for std::invalid_argument
+/// style input problems, 1 otherwise). Never lets an exception terminate the process.
+int run_main(const std::string& tool, CLI::App& app, int argc, char** argv,
+             const std::function<int()>& body);
+
+}  // namespace ermcsi::cli

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The paper reproduction: every report under reports/paper/ comes from one of these commands,
+# run from the repository root with the built tools on PATH. Each report quotes its command.
+# A verification that says "no" (exit 1) is a finding to report, not a failure of this script;
+# bad input or a crash (any other non-zero exit) is.
+set -uo pipefail
+tools_dir=${1:?usage: reproduce-paper.sh TOOLS_DIR}
+export PATH="$tools_dir:$PATH"
+cd "$(dirname "$0")/.."
+status=0
+run() {
+  echo "+ $*" >&2
+  "$@"
+  local rc=$?
+  if [ $rc -gt 1 ]; then
+    echo "reproduce-paper: '$*' failed with exit code $rc" >&2
+    status=1
+  fi
+}
+run ermcsi-design synthesize --report reports/paper/design.md
+exit $status

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# One-shot set-up on a fresh Debian machine (as root): installs the missing Debian packages,
+# configures and builds, then runs the job named by the first argument:
+#   paper     the paper reproduction: writes reports/paper/*.md and their SVG plots
+#   test      the whole test suite (ctest), as CI runs it
+#   sanitize  the test suite under AddressSanitizer + UBSan (separate build-asan/ tree)
+set -euo pipefail
+job=${1:-}
+case "$job" in paper|test|sanitize) ;; *) echo "usage: tools/setup.sh paper|test|sanitize" >&2; exit 2 ;; esac
+cd "$(dirname "$0")/.."
+
+packages="cmake ninja-build g++ pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libfmt-dev
+  catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libsundials-dev libbenchmark-dev
+  librsvg2-bin"
+missing=""
+for p in $packages; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  echo "installing:$missing" >&2
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+if [ "$job" = sanitize ]; then
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DERMCSI_SANITIZE=ON \
+    -DERMCSI_BUILD_BENCH=OFF
+  cmake --build build-asan -j "$jobs"
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE long
+  exit 0
+fi
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j "$jobs"
+case "$job" in
+  paper) cmake --build build --target paper ;;
+  test) ctest --test-dir build --output-on-failure -j "$jobs" ;;
+esac
