@@ -1,0 +1,37 @@
+// Markdown building blocks for the reports, and writing a report with its figures as one unit.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "ermcsi/core/status.h"
+
+namespace ermcsi {
+
+/// A GitHub-flavoured Markdown table. Cells are escaped for '|'; rows shorter than the header
+/// are padded with empty cells.
+std::string markdown_table(const std::vector<std::string>& header,
+                           const std::vector<std::vector<std::string>>& rows);
+
+/// A number with `digits` significant digits ("1.23457e+09", "0.5", "-3"). Never "nan":
+/// non-finite values print as "inf", "-inf" or "n/a".
+std::string fmt_sig(double value, int digits = 6);
+
+/// A matrix as a fenced code block, one row per line, columns aligned, `digits` significant.
+std::string fmt_matrix(const Eigen::MatrixXd& m, int digits = 6);
+
+/// One file of a report: the Markdown and each SVG figure are separate files.
+struct ReportFile {
+  std::string path;
+  std::string content;
+};
+
+/// Checks that every path is writable before writing anything, then writes each file atomically
+/// (figures first, the Markdown that links them last), so an error leaves no partial report.
+Status write_report_bundle(const std::vector<ReportFile>& files);
+
+/// Relative path from the directory of `from_file` to `to_file`, for links inside a report.
+std::string relative_link(const std::string& from_file, const std::string& to_file);
+
+}  // namespace ermcsi

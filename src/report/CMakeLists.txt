@@ -1,0 +1,12 @@
+# The report stage renders the result structs of every earlier stage.
+set(report_deps ermcsi_core nlohmann_json::nlohmann_json)
+foreach(stage verify design sim tune)
+  if(TARGET ermcsi_${stage})
+    list(APPEND report_deps ermcsi_${stage})
+  endif()
+endforeach()
+ermcsi_stage(report
+  SOURCES
+    svg_plot.cpp
+    markdown.cpp
+  DEPS ${report_deps})
