@@ -1,0 +1,5 @@
+# The config stage turns TOML files and built-in defaults into the Options of every stage.
+ermcsi_stage(config
+  SOURCES
+    toml_reader.cpp
+  DEPS ermcsi_report tomlplusplus::tomlplusplus)
