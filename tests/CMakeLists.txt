@@ -1,5 +1,12 @@
 include(Catch)
 
+# Tests tagged [long] are skipped where time is short (the sanitizer build in CI).
+option(ERMCSI_SKIP_LONG_TESTS "Do not register Catch2 tests tagged [long] with ctest" OFF)
+set(ermcsi_test_spec "")
+if(ERMCSI_SKIP_LONG_TESTS)
+  set(ermcsi_test_spec TEST_SPEC "~[long]")
+endif()
+
 # One test executable per stage: tests/<stage>/*.cpp linked against that stage only, so a stage's
 # tests build even while a later stage is broken. CLI end-to-end tests live in tests/cli.
 function(ermcsi_stage_tests stage)
@@ -13,7 +20,7 @@ function(ermcsi_stage_tests stage)
   target_compile_definitions(test_${stage} PRIVATE
     ERMCSI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ERMCSI_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
-  catch_discover_tests(test_${stage} TEST_PREFIX "${stage}: "
+  catch_discover_tests(test_${stage} ${ermcsi_test_spec} TEST_PREFIX "${stage}: "
                        PROPERTIES LABELS ${stage})
 endfunction()
 

@@ -25,10 +25,10 @@ fi
 jobs=$(nproc 2>/dev/null || echo 2)
 if [ "$job" = sanitize ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DERMCSI_SANITIZE=ON \
-    -DERMCSI_BUILD_BENCH=OFF
+    -DERMCSI_BUILD_BENCH=OFF -DERMCSI_SKIP_LONG_TESTS=ON
   cmake --build build-asan -j "$jobs"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE long
+    ctest --test-dir build-asan --output-on-failure -j "$jobs"
   exit 0
 fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release

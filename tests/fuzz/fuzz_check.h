@@ -1,0 +1,27 @@
+// What every fuzz target asserts: a parser returns a value, or a clean error (non-empty, one
+// line, an input error rather than anything else). Anything else aborts, which libFuzzer reports.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "ermcsi/core/status.h"
+
+namespace ermcsi_fuzz {
+
+inline void require(bool condition, const char* what) {
+  if (!condition) {
+    std::fprintf(stderr, "fuzz invariant violated: %s\n", what);
+    std::abort();
+  }
+}
+
+inline void require_clean_error(const ermcsi::Error& error) {
+  require(!error.message.empty(), "error message is empty");
+  require(error.message.find('\n') == std::string::npos, "error message has a newline");
+  require(error.code == ermcsi::ErrorCode::kInvalidInput || error.code == ermcsi::ErrorCode::kIoError,
+          "parser error is not an input error");
+}
+
+}  // namespace ermcsi_fuzz
