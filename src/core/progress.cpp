@@ -1,0 +1,66 @@
+#include "ermcsi/core/progress.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
+
+namespace ermcsi {
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--";
+  const long s = std::lround(seconds);
+  if (s >= 3600) return fmt::format("{}h{:02d}m", s / 3600, (s % 3600) / 60);
+  if (s >= 60) return fmt::format("{}m{:02d}s", s / 60, s % 60);
+  return fmt::format("{}s", s);
+}
+
+ProgressLine::ProgressLine(bool enabled, double min_interval)
+    : enabled_(enabled), min_interval_(min_interval) {}
+ProgressLine::ProgressLine() : ProgressLine(isatty(STDERR_FILENO) == 1) {}
+ProgressLine::~ProgressLine() { finish(); }
+
+std::string ProgressLine::compose(const std::string& label, long done, long total,
+                                  const std::string& extra, double eta_seconds) {
+  std::string line = fmt::format("{}  {}/{} evals", label, done, total);
+  if (!extra.empty()) line += "  " + extra;
+  line += "  ETA " + format_duration(eta_seconds);
+  return line;
+}
+
+void ProgressLine::update(const std::string& label, long done, long total,
+                          const std::string& extra, bool force) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (!started_) {
+    started_ = true;
+    start_ = now;
+    last_ = now - std::chrono::hours(1);
+    start_done_ = done;
+  }
+  if (!force && std::chrono::duration<double>(now - last_).count() < min_interval_) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const long progressed = done - start_done_;
+  const double eta = progressed > 0 ? elapsed / progressed * static_cast<double>(total - done)
+                                    : -1.0;
+  std::string line = compose(label, done, total, extra, eta);
+  const std::size_t width = line.size();
+  if (width < last_width_) line.append(last_width_ - width, ' ');
+  last_width_ = width;
+  std::fprintf(stderr, "\r%s", line.c_str());
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void ProgressLine::finish() {
+  if (drawn_) {
+    std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+  drawn_ = false;
+  started_ = false;
+  last_width_ = 0;
+}
+
+}  // namespace ermcsi
