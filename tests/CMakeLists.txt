@@ -36,3 +36,5 @@ if(TARGET test_cli)
     endif()
   endforeach()
 endif()
+
+add_subdirectory(bad_input)
