@@ -4,11 +4,14 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ermcsi/core/status.h"
+#include "ermcsi/design/lyapunov.h"
 #include "ermcsi/design/reference_model.h"
+#include "ermcsi/verify/spr.h"
 
 namespace ermcsi {
 
@@ -18,12 +21,19 @@ enum class QChoice {
   kExplicit,  ///< DesignOptions::q_matrix, symmetric positive definite
 };
 
+std::string to_string(QChoice q);  ///< "paper", "identity", "explicit"
+
 struct DesignOptions {
   ReferenceModelOptions model;
   QChoice q = QChoice::kPaper;
   Eigen::MatrixXd q_matrix;      ///< used when q == kExplicit; mn x mn, symmetric, ≻ 0
   std::vector<double> d = {1.0};  ///< d_i of section IV-C, (0.5, inf); one for all or one per joint
-  double condition_warning = 1e8;  ///< warn (not fail) when the condition estimate exceeds this
+  double condition_warning = 1e8;  ///< warn (not fail) when the condition estimate exceeds this, (1, inf)
+  /// Pass threshold of the relative Lyapunov residual, (0, 1e-3]. Bartels–Stewart with one
+  /// refinement step gives ~1e-16 on any problem the solver accepts.
+  double residual_tolerance = 1e-12;
+  LyapunovOptions lyapunov;  ///< solver settings
+  SprCheckOptions spr;       ///< frequency grid of the SPR check (D must stay unset: B_E, C_E give D = 0)
 
   Status Validate() const;
 
@@ -32,8 +42,34 @@ struct DesignOptions {
                              double d = 1.0);
 };
 
+/// One numbered check of the design, as printed in the report and the JSON.
+struct DesignCheck {
+  std::string name;       ///< short id, e.g. "hurwitz", "kyp"
+  std::string statement;  ///< what is checked, e.g. "max Re λ(Ā) < 0"
+  double value = 0.0;     ///< the measured number
+  double threshold = 0.0; ///< the bound it is compared with
+  bool passed = false;
+  bool warning_only = false;  ///< a failure here warns but does not fail the design
+};
+
+/// The closed form of section IV-C (n = 2, Q = paper): P and C_E of eq. (20) from ω_n, ζ, d.
+struct ClosedFormComparison {
+  Eigen::MatrixXd P;    ///< closed-form P
+  Eigen::MatrixXd C_E;  ///< eq. (20)
+  double P_relative_error = 0.0;    ///< ‖P − P_cf‖_F / ‖P_cf‖_F
+  double C_E_relative_error = 0.0;  ///< ‖C_E − C_E,cf‖_F / ‖C_E,cf‖_F
+  double tolerance = 0.0;           ///< max(1e-13, 10 κ ε)
+};
+
+/// Closed-form P of section IV-C for joints with ω_n, ζ and d (each of size m).
+Eigen::MatrixXd paper_closed_form_P(const std::vector<double>& wn, const std::vector<double>& zeta,
+                                    const std::vector<double>& d);
+/// Q of section IV-C: 2 diag(ω_n, (2d − 1)/ω_n) per joint.
+Eigen::MatrixXd paper_Q(const std::vector<double>& wn, const std::vector<double>& d);
+
 /// The design and its evidence (filled by synthesize; see design/checks in the report).
 struct DesignResult {
+  DesignOptions options;  ///< the validated inputs
   ReferenceModel model;
   Eigen::MatrixXd Q;    ///< mn x mn
   Eigen::MatrixXd P;    ///< mn x mn, solution of eq. (14)
@@ -45,7 +81,15 @@ struct DesignResult {
   double min_eig_P = 0.0;          ///< λ_min(P)
   bool hurwitz = false;
   bool spr = false;                ///< all SPR checks passed
+  LyapunovSolution lyapunov;       ///< solver output incl. sep, symmetry error
+  double min_eig_Q = 0.0;          ///< λ_min(Q)
+  double kyp_error = 0.0;          ///< ‖P B_E − C_Eᵀ‖_F / ‖C_E‖_F
+  SprVerdict spr_verdict;          ///< frequency-domain SPR check of {Ā, B_E, C_E}
+  std::optional<ClosedFormComparison> closed_form;  ///< n = 2 and Q = paper only
+  std::vector<DesignCheck> checks;  ///< every check, numbered in order
   std::vector<std::string> warnings;
+
+  bool all_passed() const;  ///< every non-warning check passed
 
   std::string BriefReport() const;
   std::string FullReport() const;

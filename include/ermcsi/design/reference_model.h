@@ -38,7 +38,8 @@ struct ReferenceModel {
   Eigen::MatrixXd Abar;  ///< mn x mn, eq. (6)
   Eigen::MatrixXd Bbar;  ///< mn x m, eq. (6): b̄_i = ā_i1 (unit DC gain per joint)
   Eigen::MatrixXd B_E;   ///< mn x m, diag(b0..b0), b0 = [0..0 1]ᵀ (section III-A)
-  /// Per joint, for n = 2 models given by t_s or ω_n: ω_n and ζ (empty otherwise).
+  /// Per joint, for decoupled n = 2 models: ω_n and ζ as given (t_s, ω_n) or read off the
+  /// coefficients (ω_n = √ā_1, ζ = ā_2 / (2ω_n)); empty for other orders and for `abar`.
   std::vector<double> wn, zeta;
 };
 

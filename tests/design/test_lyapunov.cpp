@@ -1,0 +1,195 @@
+// Bartels–Stewart Lyapunov solver against a second method (the Kronecker system in long double),
+// closed forms, and the SLICOT SB03QD documentation example.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <random>
+
+#include "ermcsi/design/lyapunov.h"
+
+using ermcsi::solve_lyapunov;
+using ermcsi::solve_lyapunov_kronecker;
+
+namespace {
+
+double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
+
+// Dense Hurwitz matrix with prescribed spectrum: V diag-block(Λ) V⁻¹ with a well-conditioned
+// random V (orthogonal times a mild diagonal scaling), so cond stays moderate.
+Eigen::MatrixXd random_hurwitz(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::MatrixXd M(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M(i, j) = g(rng);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(M);
+  const Eigen::MatrixXd V = qr.householderQ();
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  std::uniform_real_distribution<double> u(0.2, 3.0);
+  for (int i = 0; i < n; i += 2) {
+    if (i + 1 < n) {  // complex pair −a ± bi
+      const double a = u(rng), b = u(rng);
+      L(i, i) = L(i + 1, i + 1) = -a;
+      L(i, i + 1) = b;
+      L(i + 1, i) = -b;
+    } else {
+      L(i, i) = -u(rng);
+    }
+  }
+  Eigen::MatrixXd S = Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i < n; ++i) S(i, i) = 1.0 + 0.5 * i / n;
+  const Eigen::MatrixXd W = V * S;
+  return W * L * W.inverse();
+}
+
+Eigen::MatrixXd random_spd(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::MatrixXd M(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M(i, j) = g(rng);
+  return M * M.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+}
+
+}  // namespace
+
+TEST_CASE("scalar Lyapunov equation has P = q / (2a)", "[lyapunov]") {
+  // -a p - a p = -q  =>  p = q / (2a): exact in binary for these values.
+  auto s = solve_lyapunov(Eigen::MatrixXd::Constant(1, 1, -4.0), Eigen::MatrixXd::Constant(1, 1, 2.0));
+  REQUIRE(s.ok());
+  CHECK(s->P(0, 0) == Approx(0.25).epsilon(1e-15));
+  CHECK(s->residual <= 1e-15);
+  CHECK(s->condition_method == "kronecker-svd");
+  CHECK(s->sep == Approx(8.0).epsilon(1e-14));
+}
+
+TEST_CASE("SLICOT SB03QD example: A'X + XA = C", "[lyapunov]") {
+  Eigen::MatrixXd A(3, 3), C(3, 3);
+  A << 3, 1, 1, 1, 3, 0, 0, 0, 3;
+  C << 25, 24, 15, 24, 32, 8, 15, 8, 40;
+  // Our convention is AᵀP + PA = −Q, so Q = −C.
+  auto s = solve_lyapunov(A, -C);
+  REQUIRE(s.ok());
+  // The documentation prints X to 4 decimals: row 1 = [3.2604 2.7187 1.8616].
+  CHECK(s->P(0, 0) == Approx(3.2604).margin(5e-5));
+  CHECK(s->P(0, 1) == Approx(2.7187).margin(5e-5));
+  CHECK(s->P(0, 2) == Approx(1.8616).margin(5e-5));
+  // The printed digits only pin 4 decimals; the second method pins the rest.
+  auto k = solve_lyapunov_kronecker(A, -C);
+  REQUIRE(k.ok());
+  CHECK(rel(s->P, *k) <= 1e-14);
+  CHECK(s->relative_residual <= 1e-15);
+  // sep(Aᵀ, −A) = σ_min(I⊗Aᵀ + Aᵀ⊗I) > 0 and the problem is well conditioned.
+  CHECK(s->sep > 1.0);
+  CHECK(s->condition < 100.0);
+}
+
+TEST_CASE("dense random 12x12 Hurwitz A agrees with the long-double Kronecker solve", "[lyapunov]") {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const Eigen::MatrixXd A = random_hurwitz(12, seed);
+    const Eigen::MatrixXd Q = random_spd(12, seed + 100);
+    auto s = solve_lyapunov(A, Q);
+    REQUIRE(s.ok());
+    auto k = solve_lyapunov_kronecker(A, Q);
+    REQUIRE(k.ok());
+    INFO("seed " << seed << " condition " << s->condition);
+    // Well-conditioned problems must match to 1e-13 (issue 2); allow cond·1e-15 above that.
+    CHECK(rel(s->P, *k) <= std::max(1e-13, s->condition * 1e-15));
+    CHECK(s->relative_residual <= 1e-15);
+    CHECK(s->symmetry_error <= std::max(1e-13, s->condition * 1e-15));
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(s->P);
+    CHECK(es.eigenvalues().minCoeff() > 0.0);  // Lyapunov theorem: A Hurwitz, Q ≻ 0 => P ≻ 0
+  }
+}
+
+TEST_CASE("1-norm condition estimate is within a factor n of the exact 2-norm value", "[lyapunov]") {
+  const Eigen::MatrixXd A = random_hurwitz(10, 7);
+  const Eigen::MatrixXd Q = random_spd(10, 8);
+  ermcsi::LyapunovOptions exact, estimate;
+  estimate.kronecker_max_order = 0;
+  auto e = solve_lyapunov(A, Q, exact);
+  auto h = solve_lyapunov(A, Q, estimate);
+  REQUIRE(e.ok());
+  REQUIRE(h.ok());
+  CHECK(h->condition_method == "1-norm estimate");
+  // ‖K⁻¹‖₁ and ‖K⁻¹‖₂ differ by at most sqrt(N) = n for N = n² (and the estimator is a lower
+  // bound of the 1-norm, usually exact): so sep differs by a factor within [1/n, n].
+  const double ratio = h->sep / e->sep;
+  CHECK(ratio >= 1.0 / 10.0);
+  CHECK(ratio <= 10.0);
+  CHECK(rel(h->P, e->P) == 0.0);  // the solve itself does not depend on the estimator
+}
+
+TEST_CASE("ill-conditioned problem is flagged by the condition estimate and still accurate to cond*eps",
+          "[lyapunov]") {
+  // Nearly defective, badly scaled A: eigenvalues −1 and −1e-4, strong coupling.
+  Eigen::MatrixXd A(2, 2);
+  A << -1e-4, 1e3, 0.0, -1.0;
+  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(2, 2);
+  auto s = solve_lyapunov(A, Q);
+  REQUIRE(s.ok());
+  auto k = solve_lyapunov_kronecker(A, Q);
+  REQUIRE(k.ok());
+  CHECK(s->condition > 1e6);
+  CHECK(rel(s->P, *k) <= s->condition * 1e-15);
+}
+
+TEST_CASE("refinement never hurts and the unrefined solve is already accurate", "[lyapunov]") {
+  const Eigen::MatrixXd A = random_hurwitz(12, 11);
+  const Eigen::MatrixXd Q = random_spd(12, 12);
+  ermcsi::LyapunovOptions none;
+  none.refinement_steps = 0;
+  auto s0 = solve_lyapunov(A, Q, none);
+  auto s1 = solve_lyapunov(A, Q);
+  auto k = solve_lyapunov_kronecker(A, Q);
+  REQUIRE((s0.ok() && s1.ok() && k.ok()));
+  CHECK(s0->refinement_steps == 0);
+  CHECK(s1->refinement_steps == 1);
+  CHECK(rel(s0->P, *k) <= 1e-12);
+  CHECK(rel(s1->P, *k) <= rel(s0->P, *k) * 1.5 + 1e-16);
+}
+
+TEST_CASE("Lyapunov refusals", "[lyapunov]") {
+  const Eigen::MatrixXd I2 = Eigen::MatrixXd::Identity(2, 2);
+  SECTION("non-square A") {
+    auto s = solve_lyapunov(Eigen::MatrixXd::Zero(2, 3), I2);
+    REQUIRE_FALSE(s.ok());
+    CHECK(s.error().code == ermcsi::ErrorCode::kInvalidInput);
+    CHECK_THAT(s.message(), Catch::Contains("A:"));
+  }
+  SECTION("size mismatch") {
+    auto s = solve_lyapunov(-I2, Eigen::MatrixXd::Identity(3, 3));
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.message(), Catch::Contains("Q: size 3x3"));
+  }
+  SECTION("asymmetric Q") {
+    Eigen::MatrixXd Q = I2;
+    Q(0, 1) = 0.5;
+    auto s = solve_lyapunov(-I2, Q);
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.message(), Catch::Contains("not symmetric"));
+  }
+  SECTION("non-finite A") {
+    Eigen::MatrixXd A = -I2;
+    A(1, 0) = std::nan("");
+    auto s = solve_lyapunov(A, I2);
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.message(), Catch::Contains("non-finite"));
+  }
+  SECTION("singular operator: eigenvalues ±1 give λ_1 + λ_2 = 0") {
+    Eigen::MatrixXd A(2, 2);
+    A << 1, 0, 0, -1;
+    auto s = solve_lyapunov(A, I2);
+    REQUIRE_FALSE(s.ok());
+    CHECK(s.error().code == ermcsi::ErrorCode::kNumericalFailure);
+    CHECK_THAT(s.message(), Catch::Contains("singular"));
+  }
+  SECTION("bad options") {
+    ermcsi::LyapunovOptions o;
+    o.refinement_steps = 9;
+    auto s = solve_lyapunov(-I2, I2, o);
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.message(), Catch::Contains("refinement_steps: value 9"));
+  }
+}
