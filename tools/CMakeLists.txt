@@ -5,6 +5,8 @@ target_link_libraries(ermcsi_cli PUBLIC ermcsi CLI11::CLI11 fmt::fmt)
 
 add_executable(ermcsi-design ermcsi-design.cpp)
 target_link_libraries(ermcsi-design PRIVATE ermcsi_cli)
+add_executable(ermcsi-verify ermcsi-verify.cpp)
+target_link_libraries(ermcsi-verify PRIVATE ermcsi_cli)
 
 # The paper reproduction (README's first command): regenerates reports/paper/.
 add_custom_target(paper
@@ -13,3 +15,4 @@ add_custom_target(paper
   USES_TERMINAL
   COMMENT "Reproducing the paper into reports/paper/")
 add_dependencies(paper ermcsi-design)
+add_dependencies(paper ermcsi-verify)

@@ -18,4 +18,6 @@ run() {
   fi
 }
 run ermcsi-design synthesize --report reports/paper/design.md
+run ermcsi-verify filter --type 1 --report reports/paper/filters-type1.md
+run ermcsi-verify filter --type 2 --band 0,50 --report reports/paper/filters.md
 exit $status

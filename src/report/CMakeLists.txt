@@ -9,4 +9,5 @@ ermcsi_stage(report
   SOURCES
     svg_plot.cpp
     markdown.cpp
+    filter_report.cpp
   DEPS ${report_deps})

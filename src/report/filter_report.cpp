@@ -1,0 +1,406 @@
+#include "ermcsi/report/filter_report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "ermcsi/report/svg_plot.h"
+
+namespace ermcsi {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json number(double v) {
+  if (std::isfinite(v)) return v;
+  if (std::isnan(v)) return nullptr;
+  return v > 0 ? "inf" : "-inf";
+}
+
+std::string sig(double v) { return fmt_sig(v, 6); }
+std::string omega(double w) { return std::isinf(w) ? "∞" : sig(w); }
+
+std::string polynomial_text(const std::vector<double>& c) {
+  // Descending powers of s, e.g. "1e+09 s + 1.1e+08".
+  std::string out;
+  const int n = static_cast<int>(c.size()) - 1;
+  for (int i = 0; i <= n; ++i) {
+    const double a = c[static_cast<size_t>(i)];
+    if (a == 0.0 && n > 0) continue;
+    const int power = n - i;
+    std::string term = fmt_sig(std::fabs(a), 6);
+    if (power > 0) term = (std::fabs(a) == 1.0 ? "" : term + " ") + (power == 1 ? "s" : fmt::format("s^{}", power));
+    if (out.empty())
+      out = (a < 0 ? "-" : "") + term;
+    else
+      out += (a < 0 ? " - " : " + ") + term;
+  }
+  return out.empty() ? "0" : out;
+}
+
+std::string tf_text(const TransferFunction& g) {
+  return fmt::format("({}) / ({})", polynomial_text(g.num), polynomial_text(g.den));
+}
+
+std::string bands_text(const std::vector<FrequencyBand>& bands) {
+  if (bands.empty()) return "none";
+  std::string s;
+  for (const auto& b : bands) s += (s.empty() ? "" : ", ") + fmt::format("({}, {})", omega(b.low), omega(b.high));
+  return s;
+}
+
+std::string index_text(const IndexResult& r) {
+  return r.boundary && r.value == 0.0 ? "0 (exactly)" : sig(r.value);
+}
+
+std::string slug(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_')
+      s += c;
+    else if (!s.empty() && s.back() != '-')
+      s += '-';
+  }
+  while (!s.empty() && s.back() == '-') s.pop_back();
+  return s.empty() ? "G" : s;
+}
+
+std::string type_title(FilterType t) {
+  switch (t) {
+    case FilterType::kType1: return "type 1 (eq. 21): G_P = G_F = β + α/(q+ε)";
+    case FilterType::kType2: return "type 2 (eq. 22): G_P = β/(γ²q² + τγq + 1), G_F = β + α/(q+ε)";
+    case FilterType::kPi: return "the MRAC/MCS 'PI' law (Remark 1): G_P = G_F = β + α/q";
+  }
+  return "";
+}
+
+std::string nyquist_svg(const FilterVerdict& v) {
+  Plot p;
+  const double rho0 = v.output_index.value;
+  p.title = std::isfinite(rho0) && rho0 != 0.0
+                ? fmt::format("Nyquist plot of {} with the disk of ρ* = {}", v.filter.name, sig(rho0))
+                : fmt::format("Nyquist plot of {} (no OSP disk: ρ* = {})", v.filter.name, index_text(v.output_index));
+  p.x_label = "Re G(jω)";
+  p.y_label = "Im G(jω)";
+  p.equal_aspect = true;
+  PlotSeries pos{"G(jω), ω > 0", {}, {}, "#1f77b4", false, false, false};
+  PlotSeries neg{"ω < 0 (mirror)", {}, {}, "#1f77b4", true, false, false};
+  for (size_t i = 0; i < v.grid.omega.size(); ++i) {
+    if (!std::isfinite(v.grid.re_g[i]) || !std::isfinite(v.grid.im_g[i])) continue;
+    pos.x.push_back(v.grid.re_g[i]);
+    pos.y.push_back(v.grid.im_g[i]);
+    neg.x.push_back(v.grid.re_g[i]);
+    neg.y.push_back(-v.grid.im_g[i]);
+  }
+  p.series = {pos, neg};
+  const double rho = v.output_index.value;
+  if (std::isfinite(rho) && rho != 0.0) {
+    // Re G >= ρ|G|²  ⇔  |G − 1/(2ρ)| <= 1/(2ρ) for ρ > 0 (inside), >= for ρ < 0 (outside).
+    p.circles.push_back({1.0 / (2 * rho), 0.0, 1.0 / (2 * std::fabs(rho)), "#d62728",
+                         rho > 0 ? fmt::format("OSP disk, ρ* = {}", sig(rho))
+                                 : fmt::format("excluded disk, ρ* = {} < 0", sig(rho))});
+  }
+  p.vlines = {0.0};
+  p.hlines = {0.0};
+  return render_svg(p);
+}
+
+std::string inverse_real_svg(const FilterVerdict& v) {
+  Plot p;
+  p.title = fmt::format("Re G(jω)/|G(jω)|² = Re[1/G(jω)] of {}", v.filter.name);
+  p.x_label = "ω [rad/s]";
+  p.y_label = "Re[1/G(jω)]";
+  p.log_x = true;
+  PlotSeries s{"Re[1/G(jω)] (grid)", {}, {}, "#1f77b4", false, false, false};
+  for (size_t i = 0; i < v.grid.omega.size(); ++i)
+    if (std::isfinite(v.grid.re_inv_g[i])) {
+      s.x.push_back(v.grid.omega[i]);
+      s.y.push_back(v.grid.re_inv_g[i]);
+    }
+  p.series = {s};
+  // When Re[1/G] → −∞ the fall would flatten everything else; show the positive part and the
+  // zero crossing instead (the curve is clipped, the text gives the exact values).
+  double top = 0.0, bottom = 0.0;
+  for (double y : s.y) {
+    top = std::max(top, y);
+    bottom = std::min(bottom, y);
+  }
+  if (top > 0.0 && bottom < -10.0 * top) {
+    p.y_min = -3.0 * top;
+    p.y_max = 1.5 * top;
+    // Points ~1e6 plot heights away render as stray strokes; park them just below the axis.
+    for (double& y : p.series[0].y) y = std::max(y, -3.3 * top);
+    p.series[0].label += ", clipped: falls to −∞";
+  }
+  if (std::isfinite(v.output_index.value) && v.output_index.value != 0.0) {
+    PlotSeries r{fmt::format("exact ρ* = {}", sig(v.output_index.value)),
+                 {v.grid.omega_min, v.grid.omega_max},
+                 {v.output_index.value, v.output_index.value},
+                 "#d62728", true, false, false};
+    p.series.push_back(r);
+  }
+  p.hlines = {0.0};
+  for (const auto& b : v.negative_real_bands) {
+    if (b.low > 0) p.vlines.push_back(b.low);
+    if (std::isfinite(b.high)) p.vlines.push_back(b.high);
+  }
+  return render_svg(p);
+}
+
+std::string claim_text(const FilterRun& run) {
+  if (!run.type) return "";
+  const auto& vs = run.verdicts;
+  auto find = [&](const std::string& n) -> const FilterVerdict* {
+    for (const auto& v : vs)
+      if (v.filter.name == n) return &v;
+    return nullptr;
+  };
+  const FilterVerdict* gp = find("G_P");
+  const FilterVerdict* kf = find("G_F/(s+eps0)");
+  std::string s;
+  const bool paper_type = *run.type != FilterType::kPi;
+  if (paper_type)
+    s += "The paper (section IV-D, after eq. 22) claims: *\"Those choices satisfy the OSP condition "
+         "on G_p(q) and (1/(q+ε))G_f(q).\"* The Proposition (section III-D) needs exactly these two "
+         "transfer functions to be OSP.\n\n";
+  else
+    s += "Remark 1 of the paper claims that the 'PI' law β + α/s is **not** OSP (although SPR).\n\n";
+  auto line = [&](const FilterVerdict* v, const std::string& what) {
+    if (!v) return;
+    s += fmt::format("- **{}**, {}: **{}** — {}.\n", v->filter.name, what,
+                     v->osp ? "OSP, the claim holds" : "NOT OSP", v->reason);
+  };
+  line(gp, "the proportional-gain filter of eq. (18)");
+  line(kf, "K_F path of eq. (19)");
+  if (paper_type) {
+    const bool holds = gp && kf && gp->osp && kf->osp;
+    s += fmt::format("\n**Verdict on the paper's claim for {}: {}.**\n",
+                     *run.type == FilterType::kType1 ? "type 1" : "type 2",
+                     holds ? "it holds at these parameters"
+                           : "it does NOT hold at these parameters");
+    if (*run.type == FilterType::kType2 && gp && !gp->osp)
+      s += "\nType 2's G_P = β/(γ²q² + τγq + 1) has Re[1/G_P(jω)] = (1 − γ²ω²)/β, which tends to −∞: "
+           "it is not OSP for any γ > 0 (its relative degree is 2). Re G_P(jω) < 0 on " +
+           bands_text(gp->negative_real_bands) +
+           " rad/s. It *is* OSP on any band below 1/γ (see the band-restricted verdict when --band "
+           "is given), which is the most that can be claimed for it.\n";
+  } else {
+    const bool holds = gp && !gp->osp;
+    s += fmt::format("\n**Remark 1's claim that the PI law is not OSP: {}.**\n", holds ? "holds" : "does NOT hold");
+  }
+  return s;
+}
+
+}  // namespace
+
+bool FilterRun::all_osp() const {
+  return !verdicts.empty() &&
+         std::all_of(verdicts.begin(), verdicts.end(), [](const FilterVerdict& v) { return v.osp; });
+}
+
+std::string render_filter_json(const FilterRun& run) {
+  json j;
+  j["osp"] = run.all_osp();
+  j["filters"] = json::array();
+  for (const auto& v : run.verdicts) {
+    json f;
+    f["name"] = v.filter.name;
+    f["num"] = v.filter.num;
+    f["den"] = v.filter.den;
+    f["poles"] = json::array();
+    for (const auto& p : v.poles) f["poles"].push_back({number(p.real()), number(p.imag())});
+    f["stable"] = v.stable;
+    f["osp"] = v.osp;
+    f["boundary"] = v.stable && v.output_index.boundary;
+    f["reason"] = v.reason;
+    f["output_passivity_index"] = number(v.output_index.value);
+    f["output_passivity_frequency"] = number(v.output_index.frequency);
+    f["input_passivity_index"] = number(v.input_index.value);
+    f["input_passivity_frequency"] = number(v.input_index.frequency);
+    f["worst_frequency"] = number(v.worst_frequency());
+    f["negative_real_bands"] = json::array();
+    for (const auto& b : v.negative_real_bands) f["negative_real_bands"].push_back({number(b.low), number(b.high)});
+    if (v.band) {
+      f["band"] = {{"range", {number(v.band->band.low), number(v.band->band.high)}},
+                   {"osp", v.band->osp},
+                   {"output_passivity_index", number(v.band->output_index.value)},
+                   {"output_passivity_frequency", number(v.band->output_index.frequency)},
+                   {"input_passivity_index", number(v.band->input_index.value)},
+                   {"input_passivity_frequency", number(v.band->input_index.frequency)}};
+    }
+    f["grid_check"] = {{"points", v.grid.points},
+                       {"omega_min", number(v.grid.omega_min)},
+                       {"omega_max", number(v.grid.omega_max)},
+                       {"output_passivity_index", number(v.grid.output_index.value)},
+                       {"output_passivity_frequency", number(v.grid.output_index.frequency)},
+                       {"input_passivity_index", number(v.grid.input_index.value)},
+                       {"input_passivity_frequency", number(v.grid.input_index.frequency)},
+                       {"consistent", v.grid.consistent}};
+    f["notes"] = v.notes;
+    j["filters"].push_back(f);
+  }
+  if (run.type) {
+    const auto& p = run.parameters;
+    j["type"] = to_string(*run.type);
+    j["parameters"] = {{"alpha", p.alpha}, {"beta", p.beta}, {"eps", p.eps},
+                       {"eps0", p.eps0},   {"gamma", p.gamma}, {"tau", p.tau}};
+  }
+  if (run.closed_form) {
+    json c = json::array();
+    for (const auto& k : run.closed_form->conditions)
+      c.push_back({{"filter", k.filter}, {"condition", k.condition}, {"evaluated", k.evaluated}, {"holds", k.holds}});
+    j["closed_form"] = {
+        {"conditions", c},
+        {"G_P", {{"formula", run.closed_form->gp.formula}, {"index", number(run.closed_form->gp.index)}, {"osp", run.closed_form->gp.osp}}},
+        {"G_F/(s+eps0)", {{"formula", run.closed_form->kf.formula}, {"index", number(run.closed_form->kf.index)}, {"osp", run.closed_form->kf.osp}}}};
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string render_filter_text(const FilterRun& run) {
+  std::string s;
+  for (const auto& v : run.verdicts) s += v.FullReport();
+  if (run.closed_form) {
+    s += "closed-form conditions:\n";
+    for (const auto& c : run.closed_form->conditions)
+      s += fmt::format("  {}: {} [{}]: {}\n", c.filter, c.condition, c.evaluated, c.holds ? "holds" : "FAILS");
+    s += fmt::format("  G_P: {} = {}\n", run.closed_form->gp.formula, sig(run.closed_form->gp.index));
+    s += fmt::format("  G_F/(s+eps0): {} = {}\n", run.closed_form->kf.formula, sig(run.closed_form->kf.index));
+  }
+  s += run.all_osp() ? "result: every filter is OSP\n" : "result: NOT every filter is OSP\n";
+  return s;
+}
+
+std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::string& md_path) {
+  namespace fs = std::filesystem;
+  std::vector<ReportFile> files;
+  const fs::path md(md_path);
+  const fs::path fig_dir = md.parent_path() / "figures";
+  const std::string stem = md.stem().string();
+
+  std::string s = "# Adaptive gain filters: output strict passivity (OSP)\n\n";
+  s += fmt::format("Regenerate with:\n\n```\n{}\n```\n\n", run.command);
+  if (run.type) s += fmt::format("Filters: {}.\n\n", type_title(*run.type));
+  s += claim_text(run);
+  s += fmt::format("\nOverall: **{}**.\n\n", run.all_osp() ? "every filter is OSP" : "not every filter is OSP");
+
+  if (run.type) {
+    const auto& p = run.parameters;
+    s += "## Parameters\n\n";
+    s += markdown_table({"α", "β", "ε", "ε0", "γ", "τ"},
+                        {{sig(p.alpha), sig(p.beta), sig(p.eps), sig(p.eps0), sig(p.gamma), sig(p.tau)}});
+    s += "\n";
+  }
+
+  s += "## Verdicts (exact, all frequencies ω ∈ [0, ∞])\n\n";
+  s += "ρ* = inf Re[1/G(jω)] (output passivity index; OSP ⇔ stable and ρ* > 0; ρ* = 0 is the "
+       "boundary and is *not* OSP), ν* = inf Re G(jω) (input passivity index).\n\n";
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& v : run.verdicts)
+    rows.push_back({v.filter.name, tf_text(v.filter), v.stable ? "yes" : "no", v.osp ? "**yes**" : "**no**",
+                    index_text(v.output_index), omega(v.output_index.frequency), index_text(v.input_index),
+                    omega(v.input_index.frequency), bands_text(v.negative_real_bands)});
+  s += markdown_table({"filter", "G(s)", "stable", "OSP", "ρ*", "ρ* at ω [rad/s]", "ν*", "ν* at ω [rad/s]",
+                       "Re G < 0 on ω ∈ [rad/s]"},
+                      rows);
+  s += "\nReasons:\n\n";
+  for (const auto& v : run.verdicts) s += fmt::format("- {}: {}.\n", v.filter.name, v.reason);
+
+  if (run.closed_form) {
+    s += "\n## Exact conditions (closed form, derived in `include/ermcsi/verify/osp_conditions.h`)\n\n";
+    std::vector<std::vector<std::string>> c;
+    for (const auto& k : run.closed_form->conditions)
+      c.push_back({k.filter, k.condition, k.evaluated, k.holds ? "holds" : "**fails**"});
+    s += markdown_table({"filter", "condition", "at these parameters", ""}, c);
+    s += "\n";
+    std::vector<std::vector<std::string>> f;
+    for (const ClosedFormFilter* cf : {&run.closed_form->gp, &run.closed_form->kf}) {
+      const FilterVerdict* v = nullptr;
+      for (const auto& x : run.verdicts)
+        if (x.filter.name == cf->name) v = &x;
+      if (!v) continue;
+      const bool agree = cf->osp == v->osp;
+      f.push_back({cf->name, cf->formula, sig(cf->index), index_text(v->output_index),
+                   agree ? "yes" : "**NO**"});
+    }
+    s += markdown_table({"filter", "closed form", "ρ* (formula)", "ρ* (exact numeric)", "verdicts agree"}, f);
+  }
+
+  s += "\n## Failing bands\n\n";
+  bool any = false;
+  for (const auto& v : run.verdicts) {
+    if (v.negative_real_bands.empty()) continue;
+    any = true;
+    s += fmt::format("- {}: Re G(jω) < 0 (so Re[1/G] < 0 too) for ω ∈ {} rad/s.\n", v.filter.name,
+                     bands_text(v.negative_real_bands));
+  }
+  if (!any) s += "No filter has a frequency with Re G(jω) < 0.\n";
+  for (const auto& v : run.verdicts)
+    if (!v.osp && v.negative_real_bands.empty())
+      s += fmt::format("- {} is not OSP without a negative-real band: {}.\n", v.filter.name, v.reason);
+
+  bool banded = false;
+  for (const auto& v : run.verdicts)
+    if (v.band) banded = true;
+  if (banded) {
+    s += "\n## Band-restricted verdicts (beside, not instead of, the verdicts above)\n\n";
+    std::vector<std::vector<std::string>> b;
+    for (const auto& v : run.verdicts)
+      if (v.band)
+        b.push_back({v.filter.name, fmt::format("[{}, {}]", omega(v.band->band.low), omega(v.band->band.high)),
+                     v.band->osp ? "yes" : "no", index_text(v.band->output_index),
+                     omega(v.band->output_index.frequency), index_text(v.band->input_index)});
+    s += markdown_table({"filter", "band [rad/s]", "OSP in band", "ρ*_band", "at ω", "ν*_band"}, b);
+  }
+
+  s += "\n## Cross-check on a dense logarithmic grid\n\n";
+  s += "The grid evaluates G(jω) directly (no polynomials); its minima are upper bounds of the exact "
+       "infima and must never fall below them.\n\n";
+  std::vector<std::vector<std::string>> g;
+  for (const auto& v : run.verdicts)
+    g.push_back({v.filter.name, std::to_string(v.grid.points),
+                 fmt::format("[{}, {}]", sig(v.grid.omega_min), sig(v.grid.omega_max)),
+                 sig(v.grid.output_index.value), omega(v.grid.output_index.frequency), index_text(v.output_index),
+                 sig(v.grid.input_index.value), index_text(v.input_index),
+                 v.grid.consistent ? "yes" : "**NO**"});
+  s += markdown_table({"filter", "points", "ω range [rad/s]", "grid min Re[1/G]", "at ω", "exact ρ*",
+                       "grid min Re G", "exact ν*", "consistent"},
+                      g);
+
+  s += "\n## Method\n\n"
+       "Re[D(jω)N(−jω)], |N(jω)|² and |D(jω)|² are polynomials in x = ω², so Re[1/G] and Re G are "
+       "rational functions of x. Factors of G at s = 0 and on the imaginary axis are cancelled "
+       "exactly (limits), the infimum is taken over x = 0, the real non-negative roots of the "
+       "derivative's numerator (balanced companion-matrix eigenvalues, polished by safeguarded "
+       "Newton, plus a sign-change scan), and the limit ω → ∞; the bands come from the real "
+       "non-negative roots of the numerator. Values below 1e-12 of their terms' magnitude count "
+       "as exactly 0.\n";
+
+  s += "\n## Figures\n\n";
+  for (const auto& v : run.verdicts) {
+    const std::string base = stem + "-" + slug(v.filter.name);
+    const fs::path nyq = fig_dir / (base + "-nyquist.svg");
+    const fs::path inv = fig_dir / (base + "-re-inv.svg");
+    files.push_back({nyq.string(), nyquist_svg(v)});
+    files.push_back({inv.string(), inverse_real_svg(v)});
+    s += fmt::format("### {}\n\n![Nyquist plot of {}]({})\n\n![Re[1/G(jω)] of {}]({})\n\n", v.filter.name,
+                     v.filter.name, relative_link(md_path, nyq.string()), v.filter.name,
+                     relative_link(md_path, inv.string()));
+  }
+  bool notes = false;
+  for (const auto& v : run.verdicts)
+    if (!v.notes.empty()) notes = true;
+  if (notes) {
+    s += "## Notes\n\n";
+    for (const auto& v : run.verdicts)
+      for (const auto& n : v.notes) s += fmt::format("- {}: {}\n", v.filter.name, n);
+  }
+  files.push_back({md_path, s});
+  return files;
+}
+
+}  // namespace ermcsi

@@ -1,0 +1,115 @@
+// End-to-end tests of `ermcsi-verify filter` (issue 3): exit codes 0/1/2, the JSON object, the
+// report bundle, and that bad input writes nothing.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "support/run_command.h"
+
+using ermcsi_test::run_command;
+using ermcsi_test::tool;
+
+namespace {
+std::string verify() { return tool("ermcsi-verify"); }
+}  // namespace
+
+TEST_CASE("ermcsi-verify filter --type 1 --json: both filters OSP, exit 0", "[cli][verify]") {
+  const auto r = run_command(verify() + " filter --type 1 --json");
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["osp"] == true);
+  REQUIRE(j["filters"].size() == 2);
+  CHECK(j["filters"][0]["name"] == "G_P");
+  CHECK(j["filters"][1]["name"] == "G_F/(s+eps0)");
+  // ρ*(G_P) = ε/(βε + α) = 0.1/1.1e8 at ω = 0; ρ*(K_F) = (βε0 − α)/β² = 9e-11 as ω → ∞.
+  CHECK(j["filters"][0]["output_passivity_index"].get<double>() == Approx(0.1 / 1.1e8).epsilon(1e-9));
+  CHECK(j["filters"][1]["output_passivity_index"].get<double>() == Approx(9e-11).epsilon(1e-9));
+  CHECK(j["filters"][1]["worst_frequency"] == "inf");
+  for (const auto& f : j["filters"]) {
+    for (const char* key : {"num", "den", "poles", "stable", "osp", "output_passivity_index",
+                            "input_passivity_index", "worst_frequency", "negative_real_bands", "grid_check"})
+      CHECK(f.contains(key));
+    CHECK(f["grid_check"]["consistent"] == true);
+  }
+}
+
+TEST_CASE("ermcsi-verify filter --type 2: G_P not OSP with band (1/gamma, inf), exit 1", "[cli][verify]") {
+  // Re[1/G_P] = (1 − γ²ω²)/β → −∞; Re G_P < 0 for ω > 1/γ = 25 rad/s at γ = 0.04.
+  const auto r = run_command(verify() + " filter --type 2 --gamma 0.04 --json");
+  REQUIRE(r.exit_code == 1);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["osp"] == false);
+  const auto& gp = j["filters"][0];
+  CHECK(gp["osp"] == false);
+  CHECK(gp["output_passivity_index"] == "-inf");
+  REQUIRE(gp["negative_real_bands"].size() == 1);
+  CHECK(gp["negative_real_bands"][0][0].get<double>() == Approx(25.0).epsilon(1e-10));
+  CHECK(gp["negative_real_bands"][0][1] == "inf");
+  CHECK(j["filters"][1]["osp"] == true);  // the K_F path is type 1's
+}
+
+TEST_CASE("ermcsi-verify filter --num/--den and --band", "[cli][verify]") {
+  // s/(s² + 0.2s + 1): 1/G = s + 0.2 + 1/s, ρ* = 0.2: OSP, exit 0.
+  auto r = run_command(verify() + " filter --num 1,0 --den 1,0.2,1 --name H --json");
+  REQUIRE(r.exit_code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["filters"][0]["name"] == "H");
+  CHECK(j["filters"][0]["output_passivity_index"].get<double>() == Approx(0.2).epsilon(1e-12));
+  // 1/(s+1)²: Re[1/G] = 1 − ω²: not OSP overall; on [0, 0.5] the infimum is 0.75 at 0.5.
+  r = run_command(verify() + " filter --num 1 --den 1,2,1 --band 0,0.5 --json");
+  REQUIRE(r.exit_code == 1);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["filters"][0]["osp"] == false);
+  CHECK(j["filters"][0]["band"]["osp"] == true);
+  CHECK(j["filters"][0]["band"]["output_passivity_index"].get<double>() == Approx(0.75).epsilon(1e-12));
+  // Text output names the verdict.
+  r = run_command(verify() + " filter --num 1 --den 1,1");
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("OSP") != std::string::npos);
+}
+
+TEST_CASE("ermcsi-verify filter refuses bad input with exit 2 and writes nothing", "[cli][verify]") {
+  const std::string report = "/tmp/ermcsi-verify-cli-refused/filters.md";
+  std::filesystem::remove_all("/tmp/ermcsi-verify-cli-refused");
+  for (const std::string args :
+       {"--num 1,0,0 --den 1,1",             // improper
+        "--num 1 --den 0,0",                 // zero denominator
+        "--num 1,inf --den 1,1",             // non-finite
+        "--num 1,nan --den 1,1",             // non-finite
+        "--num '' --den 1,1",                // empty list
+        "--num 1",                           // --den missing
+        "--type 1 --alpha nan",              // NaN parameter
+        "--type 1 --beta -1",                // out of range
+        "--type 3",                          // unknown type
+        "--type 1 --num 1 --den 1,1",        // both forms
+        "--num 1 --den 1,1 --band 2,1",      // empty band
+        "--num 1 --den 1,1 --alpha 2"}) {    // parameter without --type
+    const auto r = run_command(verify() + " filter " + args + " --report " + report);
+    INFO(args << " -> " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("error") != std::string::npos);
+    CHECK(r.err.find('\n') == r.err.size() - 1);  // one line
+  }
+  CHECK_FALSE(std::filesystem::exists(report));
+}
+
+TEST_CASE("ermcsi-verify filter --report writes the Markdown and its SVGs", "[cli][verify]") {
+  const std::string dir = "/tmp/ermcsi-verify-cli-report";
+  std::filesystem::remove_all(dir);
+  const auto r = run_command(verify() + " filter --type 2 --band 0,50 --report " + dir + "/filters.md");
+  REQUIRE(r.exit_code == 1);
+  const std::string md = ermcsi_test::slurp(dir + "/filters.md");
+  CHECK(md.find("ermcsi-verify filter --type 2 --band 0,50 --report") != std::string::npos);
+  CHECK(md.find("does NOT hold") != std::string::npos);
+  CHECK(md.find("Band-restricted") != std::string::npos);
+  CHECK(md.find("nan") == std::string::npos);
+  for (const char* svg : {"filters-G_P-nyquist.svg", "filters-G_P-re-inv.svg",
+                          "filters-G_F-s-eps0-nyquist.svg", "filters-G_F-s-eps0-re-inv.svg"}) {
+    INFO(svg);
+    const std::string text = ermcsi_test::slurp(dir + "/figures/" + svg);
+    CHECK(text.rfind("<svg", 0) == 0);
+    CHECK(md.find(std::string("figures/") + svg) != std::string::npos);
+  }
+}

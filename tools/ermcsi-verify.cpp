@@ -1,0 +1,141 @@
+// ermcsi-verify: exact frequency-domain verdicts for the two conditions of section III-D.
+//   filter: output strict passivity of adaptive gain filters (Proposition, eqs. 18-19, 21-22)
+//   spr:    strict positive realness of the design's triple {Ā, B_E, C_E} (eqs. 14-15)
+// Thin main: parse flags, validate everything, call the library, print, map to exit codes.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+
+#include "cli_common.h"
+#include "ermcsi/core/checks.h"
+#include "ermcsi/core/file_io.h"
+#include "ermcsi/core/parse.h"
+#include "ermcsi/report/filter_report.h"
+#include "ermcsi/verify/osp_conditions.h"
+#include "ermcsi/verify/paper_filters.h"
+#include "ermcsi/verify/passivity.h"
+
+namespace {
+
+using namespace ermcsi;
+constexpr const char* kTool = "ermcsi-verify";
+
+struct FilterFlags {
+  std::string num, den, name = "G", type, band, report;
+  FilterParameters params;
+  bool json = false;
+};
+
+// "wmin,wmax" in rad/s; the upper edge may be "inf".
+Expected<std::pair<double, double>> parse_band(const std::string& text) {
+  const auto comma = text.find(',');
+  if (comma == std::string::npos)
+    return invalid_input(fmt::format("--band: '{}' is not 'wmin,wmax' (rad/s)", text));
+  auto lo = parse_number(text.substr(0, comma), "--band wmin");
+  if (!lo) return lo.error();
+  const std::string hi_text = text.substr(comma + 1);
+  double hi = std::numeric_limits<double>::infinity();
+  if (hi_text != "inf") {
+    auto h = parse_number(hi_text, "--band wmax");
+    if (!h) return h.error();
+    hi = *h;
+  }
+  if (!(*lo >= 0.0))
+    return invalid_input(fmt::format("--band wmin: value {} is outside the allowed range [0, wmax)",
+                                     format_number(*lo)));
+  if (!(hi > *lo))
+    return invalid_input(fmt::format("--band wmax: value {} must be greater than wmin = {}",
+                                     format_number(hi), format_number(*lo)));
+  return std::make_pair(*lo, hi);
+}
+
+int run_filter(const FilterFlags& f, const CLI::App& sub, const std::string& command) {
+  // Validate all input before any work; nothing is written on bad input.
+  const bool by_type = sub.count("--type") > 0;
+  const bool by_coeffs = sub.count("--num") > 0 || sub.count("--den") > 0;
+  if (by_type == by_coeffs)
+    return cli::report_error(kTool, invalid_input("filter: give either --type 1|2|pi or both --num and --den"));
+  if (!by_type) {
+    for (const char* flag : {"--alpha", "--beta", "--eps", "--eps0", "--gamma", "--tau"})
+      if (sub.count(flag) > 0)
+        return cli::report_error(kTool, invalid_input(fmt::format("filter: {} needs --type", flag)));
+  }
+  FilterCheckOptions options;
+  if (!f.band.empty()) {
+    auto b = parse_band(f.band);
+    if (!b) return cli::report_error(kTool, b.error());
+    options.band = *b;
+  }
+  if (!f.report.empty())
+    if (auto st = check_writable(f.report); !st.ok()) return cli::report_error(kTool, st.error());
+
+  FilterRun run;
+  run.command = command;
+  std::vector<TransferFunction> filters;
+  if (by_type) {
+    auto type = parse_filter_type(f.type, "--type");
+    if (!type) return cli::report_error(kTool, type.error());
+    auto pair = paper_filter_pair(*type, f.params);
+    if (!pair) return cli::report_error(kTool, pair.error());
+    auto closed = closed_form_osp(*type, f.params);
+    if (!closed) return cli::report_error(kTool, closed.error());
+    run.type = *type;
+    run.parameters = f.params;
+    run.closed_form = *closed;
+    filters = {pair->G_P, kf_path(pair->G_F, f.params.eps0)};
+  } else {
+    if (sub.count("--num") == 0 || sub.count("--den") == 0)
+      return cli::report_error(kTool, invalid_input("filter: --num and --den go together"));
+    auto num = parse_coefficient_list(f.num, "--num");
+    if (!num) return cli::report_error(kTool, num.error());
+    auto den = parse_coefficient_list(f.den, "--den");
+    if (!den) return cli::report_error(kTool, den.error());
+    auto g = make_transfer_function(*num, *den, f.name, "--num/--den");
+    if (!g) return cli::report_error(kTool, g.error());
+    filters = {*g};
+  }
+  for (const auto& g : filters) {
+    auto v = check_filter(g, options);
+    if (!v) return cli::report_error(kTool, v.error());
+    run.verdicts.push_back(*v);
+  }
+  if (!f.report.empty())
+    if (auto st = write_report_bundle(render_filter_report(run, f.report)); !st.ok())
+      return cli::report_error(kTool, st.error());
+  std::cout << (f.json ? render_filter_json(run) : render_filter_text(run));
+  if (!f.report.empty() && !f.json) std::cout << "report: " << f.report << "\n";
+  return run.all_osp() ? cli::kExitOk : cli::kExitVerificationFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ermcsi-verify: exact OSP verdicts for adaptive gain filters (section III-D) and "
+               "the SPR check of the design triple"};
+  app.require_subcommand(1);
+  const std::string command = cli::command_line(argc, argv);
+
+  FilterFlags f;
+  CLI::App* filter = app.add_subcommand(
+      "filter", "Output strict passivity of G(s) (--num/--den) or of the paper's filter pair (--type)");
+  filter->add_option("--num", f.num, "numerator coefficients, descending powers of s: \"b_k,...,b_0\"");
+  filter->add_option("--den", f.den, "denominator coefficients, descending powers of s: \"a_k,...,a_0\"");
+  filter->add_option("--name", f.name, "name of the filter in the output")->capture_default_str();
+  filter->add_option("--type", f.type, "the paper's filters: 1 (eq. 21), 2 (eq. 22), pi (Remark 1)");
+  filter->add_option("--alpha", f.params.alpha, "alpha of eqs. 21-22, (0, inf)")->capture_default_str();
+  filter->add_option("--beta", f.params.beta, "beta of eqs. 21-22, (0, inf)")->capture_default_str();
+  filter->add_option("--eps", f.params.eps, "eps of G_F (and type-1 G_P), 1/s, [0, inf)")->capture_default_str();
+  filter->add_option("--eps0", f.params.eps0, "eps0 of the x_FE filter, eq. (8), 1/s, [0, inf)")->capture_default_str();
+  filter->add_option("--gamma", f.params.gamma, "gamma of type-2 G_P, s, (0, inf)")->capture_default_str();
+  filter->add_option("--tau", f.params.tau, "tau of type-2 G_P, (0, inf)")->capture_default_str();
+  filter->add_option("--band", f.band, "also give the verdict restricted to wmin,wmax rad/s (wmax may be inf)");
+  filter->add_flag("--json", f.json, "print one JSON object instead of text");
+  filter->add_option("--report", f.report, "write a Markdown report (and SVG figures beside it) here");
+
+  return cli::run_main(kTool, app, argc, argv, [&]() -> int {
+    if (filter->parsed()) return run_filter(f, *filter, command);
+    return cli::kExitBadInput;
+  });
+}
