@@ -1,3 +1,3 @@
 ermcsi_stage(tune
-  SOURCES parameter_space.cpp thread_pool.cpp checkpoint.cpp optimizer.cpp
-  DEPS ermcsi_verify NLopt::nlopt Ceres::ceres nlohmann_json::nlohmann_json)
+  SOURCES parameter_space.cpp thread_pool.cpp checkpoint.cpp optimizer.cpp tuning_problem.cpp tuning_run.cpp
+  DEPS ermcsi_sim NLopt::nlopt Ceres::ceres nlohmann_json::nlohmann_json)

@@ -1,0 +1,87 @@
+// `ermcsi-tune run` as a library call: tune the problem's controller (optimize() over a
+// TuningObjective), optionally tune the PID baseline with the same scenarios, budget and cost,
+// then evaluate paper / tuned / tuned-PID parameters on the tuning set and on held-out
+// validation scenarios, record step responses and the OSP verdicts of the tuned filters.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ermcsi/tune/optimizer.h"
+#include "ermcsi/tune/tuning_problem.h"
+#include "ermcsi/verify/passivity.h"
+
+namespace ermcsi {
+
+struct TuningRunOptions {
+  OptimizerOptions optimizer;
+  /// Also tune a per-joint PID (6 gains) with the same scenarios, budget and cost (the paper's
+  /// "best tuned PID"). Ignored when the problem's controller is PID.
+  bool pid_baseline = true;
+  /// Held-out scenarios (full length, unseen seeds and payloads) every result is shown on.
+  std::vector<TuningScenario> validation = default_validation();
+  /// Scenarios whose step responses are plotted (full length).
+  std::vector<std::string> step_scenarios = {"paper-normal", "paper-strict"};
+
+  static std::vector<TuningScenario> default_validation();
+  Status Validate() const;
+};
+
+/// One tuned controller and its evidence.
+struct TunedController {
+  ControllerKind kind = ControllerKind::kType1;
+  std::vector<ParameterSpec> parameters;
+  ControllerSpec paper_spec, tuned_spec;
+  OptimizationResult optimization;
+  double paper_cost = 0, tuned_cost = 0;  ///< J on the tuning set
+  std::vector<VariantOutcome> paper_outcomes, tuned_outcomes;  ///< per tuning task
+  StabilityVerdict paper_stability, tuned_stability;
+  std::optional<FilterVerdict> gp_verdict, kf_verdict;  ///< of the tuned filters
+};
+
+/// One trajectory of a step-response plot.
+struct StepTrace {
+  std::string label;  ///< "paper type1", "tuned type1", "tuned pid"
+  std::vector<double> t;
+  std::vector<std::vector<double>> theta;  ///< per joint
+  std::vector<std::vector<double>> theta_bar, r;
+};
+struct StepResponse {
+  std::string scenario;
+  std::vector<StepTrace> traces;
+};
+
+/// The validation table: per held-out variant, paper / tuned / tuned-PID metrics and costs.
+struct ValidationRow {
+  std::string scenario, variant;
+  std::vector<VariantOutcome> outcomes;  ///< [paper, tuned, (tuned pid)]
+};
+
+struct TuningRunResult {
+  TuningProblem problem;
+  TuningRunOptions options;
+  TunedController main;
+  std::optional<TunedController> pid;
+  std::vector<std::string> validation_labels;  ///< column labels of ValidationRow::outcomes
+  std::vector<ValidationRow> validation;
+  std::vector<StepResponse> steps;
+  std::vector<std::string> warnings;
+  bool partial = false;
+  std::string partial_reason;
+  double wall_seconds = 0;
+  std::string command;          ///< regeneration command (set by the CLI)
+  std::string versions;         ///< library versions (set by run_tuning)
+
+  std::string BriefReport() const;
+};
+
+/// Up-front check of the problem's start point: an error (kNumericalFailure, exit 1) when the
+/// controller can never meet the OSP condition and waive_osp is off, naming the condition.
+Status precheck_problem(const TuningProblem& problem);
+
+/// Runs everything. Errors: invalid input (before any simulation), failure of the reference
+/// simulations, unusable checkpoint. Ctrl-C → result with partial = true.
+Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningRunOptions& options);
+
+}  // namespace ermcsi

@@ -1,0 +1,304 @@
+#include "ermcsi/tune/tuning_run.h"
+
+#include <Eigen/Core>
+#include <ceres/version.h>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlopt.hpp>
+
+#include "ermcsi/core/checks.h"
+#include "ermcsi/core/interrupt.h"
+#include "ermcsi/tune/thread_pool.h"
+#include "ermcsi/verify/paper_filters.h"
+
+namespace ermcsi {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string versions_string() {
+  int major = 0, minor = 0, bugfix = 0;
+  nlopt::version(major, minor, bugfix);
+  return fmt::format("NLopt {}.{}.{}, Ceres {}, Eigen {}.{}.{}, fmt {}", major, minor, bugfix,
+                     CERES_VERSION_STRING, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
+                     EIGEN_MINOR_VERSION, FMT_VERSION);
+}
+
+std::string problem_fingerprint(const TuningProblem& p) {
+  std::string f = "ctrl=" + to_string(p.controller) + "|ref=" + to_string(p.reference_controller);
+  for (const auto& s : p.scenarios) {
+    f += fmt::format("|{}:{}:{}:{}", s.scenario, s.duration ? format_number(*s.duration) : "-",
+                     to_string(s.aggregation), format_number(s.weight));
+    for (const auto& v : s.variants)
+      f += fmt::format(":[{},{},{},{}]", v.name, v.payload ? format_number(*v.payload) : "-",
+                       v.torque_scale ? format_number(*v.torque_scale) : "-",
+                       v.noise_seed ? std::to_string(*v.noise_seed) : "-");
+  }
+  const auto& w = p.weights;
+  f += fmt::format("|w={},{},{},{},{},{}|dt={}|rtol={}|waive={}", format_number(w.iae),
+                   format_number(w.sink), format_number(w.windup), format_number(w.effort),
+                   format_number(w.sink_floor), format_number(w.windup_floor),
+                   format_number(p.residual_interval), format_number(p.sim.rtol), p.waive_osp);
+  const auto& b = p.base.filters;
+  f += fmt::format("|base={},{},{},{},{},{},{}", format_number(b.alpha), format_number(b.beta),
+                   format_number(b.eps), format_number(b.eps0), format_number(b.gamma),
+                   format_number(b.tau), format_number(p.base.d));
+  return f;
+}
+
+/// Fills the OSP verdicts of the filters of `spec` (Er-MCSI kinds only).
+void filter_verdicts(const ControllerSpec& spec, TunedController* tc) {
+  if (spec.kind != ControllerKind::kType1 && spec.kind != ControllerKind::kType2) return;
+  auto pair = paper_filter_pair(
+      spec.kind == ControllerKind::kType1 ? FilterType::kType1 : FilterType::kType2, spec.filters);
+  if (!pair) return;
+  if (auto v = check_filter(pair->G_P)) tc->gp_verdict = *v;
+  if (auto v = check_filter(kf_path(pair->G_F, spec.filters.eps0))) tc->kf_verdict = *v;
+}
+
+Expected<TunedController> tune_one(const TuningProblem& problem, const OptimizerOptions& opt) {
+  auto objective = TuningObjective::create(problem, opt.threads);
+  if (!objective) return objective.error();
+  const TuningObjective& obj = **objective;
+  OptimizerOptions o = opt;
+  o.fingerprint = problem_fingerprint(problem);
+  auto result = optimize(obj.space(), obj, o);
+  if (!result) return result.error();
+  TunedController tc;
+  tc.kind = problem.controller;
+  tc.parameters = problem.parameters;
+  tc.optimization = std::move(*result);
+  tc.paper_spec = obj.spec_for(obj.space().start());
+  tc.tuned_spec = obj.spec_for(tc.optimization.best_x);
+  tc.paper_stability = check_stability(tc.paper_spec, problem.waive_osp);
+  tc.tuned_stability = check_stability(tc.tuned_spec, problem.waive_osp);
+  if (!interrupt_requested()) {
+    tc.paper_outcomes = obj.evaluate_spec(tc.paper_spec, opt.threads, &tc.paper_cost);
+    tc.tuned_outcomes = obj.evaluate_spec(tc.tuned_spec, opt.threads, &tc.tuned_cost);
+  } else {
+    tc.paper_cost = tc.optimization.start_eval.cost;
+    tc.tuned_cost = tc.optimization.best_eval.cost;
+  }
+  filter_verdicts(tc.tuned_spec, &tc);
+  return tc;
+}
+
+std::vector<double> row(const std::vector<Eigen::VectorXd>& v, int joint, std::size_t stride) {
+  std::vector<double> out;
+  for (std::size_t k = 0; k < v.size(); k += stride) out.push_back(v[k](joint));
+  return out;
+}
+}  // namespace
+
+std::vector<TuningScenario> TuningRunOptions::default_validation() {
+  using V = ScenarioVariant;
+  TuningScenario normal{"paper-normal", std::nullopt, {}, Aggregation::kMean, 1.0};
+  normal.variants = {V{"nominal", std::nullopt, std::nullopt, std::nullopt},
+                     V{"payload 0.5 kg", 0.5, std::nullopt, std::nullopt},
+                     V{"payload 2 kg", 2.0, std::nullopt, std::nullopt}};
+  TuningScenario strict{"paper-strict", std::nullopt, {}, Aggregation::kMean, 1.0};
+  TuningScenario slow{"paper-strict-slow", std::nullopt, {}, Aggregation::kMean, 1.0};
+  TuningScenario noise{"paper-noise", std::nullopt, {}, Aggregation::kMean, 1.0};
+  noise.variants = {V{"noise seed 3", std::nullopt, std::nullopt, 3},
+                    V{"noise seed 4", std::nullopt, std::nullopt, 4}};
+  return {normal, strict, slow, noise};
+}
+
+Status TuningRunOptions::Validate() const {
+  ERMCSI_RETURN_IF_ERROR(optimizer.Validate());
+  for (const auto& v : validation) {
+    auto s = builtin_scenario(v.scenario, "validation scenario");
+    if (!s) return s.error();
+  }
+  for (const auto& s : step_scenarios) {
+    auto sc = builtin_scenario(s, "step scenario");
+    if (!sc) return sc.error();
+  }
+  return Status::Ok();
+}
+
+Status precheck_problem(const TuningProblem& problem) {
+  ERMCSI_RETURN_IF_ERROR(problem.Validate());
+  ControllerSpec spec = problem.base;
+  for (const auto& p : problem.parameters)
+    ERMCSI_RETURN_IF_ERROR(apply_parameter(&spec, p.name, p.start));
+  const StabilityVerdict v = check_stability(spec, false);
+  if (v.ok || problem.waive_osp) {
+    if (problem.waive_osp && !v.ok && !check_stability(spec, true).ok)
+      return numerical_failure("the start point violates a condition that cannot be waived: " +
+                               check_stability(spec, true).reason);
+    return Status::Ok();
+  }
+  if (v.gp_structurally_impossible)
+    return numerical_failure(fmt::format(
+        "controller {}: {}. The Proposition of section III-D cannot be met, so no candidate "
+        "would pass; rerun with --waive-osp to tune with this condition waived (flagged in "
+        "every output), or choose type1",
+        to_string(problem.controller), v.reason));
+  return numerical_failure("the start point violates the stability conditions: " + v.reason +
+                           " (choose another start inside the bounds)");
+}
+
+Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningRunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ERMCSI_RETURN_IF_ERROR(problem.Validate());
+  ERMCSI_RETURN_IF_ERROR(options.Validate());
+  ERMCSI_RETURN_IF_ERROR(precheck_problem(problem));
+  TuningRunResult out;
+  out.problem = problem;
+  out.options = options;
+  out.versions = versions_string();
+  if (problem.waive_osp)
+    out.warnings.push_back(
+        "OSP condition WAIVED (--waive-osp): the stability Proposition of section III-D does not "
+        "cover these results");
+
+  auto main = tune_one(problem, options.optimizer);
+  if (!main) return main.error();
+  out.main = std::move(*main);
+  for (const auto& w : out.main.optimization.warnings) out.warnings.push_back(w);
+
+  const bool want_pid = options.pid_baseline && problem.controller != ControllerKind::kPid;
+  if (want_pid && !interrupt_requested()) {
+    TuningProblem pid = problem;
+    pid.controller = ControllerKind::kPid;
+    pid.base = ControllerSpec::paper(ControllerKind::kPid);
+    pid.parameters.clear();
+    pid.waive_osp = false;
+    for (const auto& n : parameter_names(ControllerKind::kPid))
+      pid.parameters.push_back(*default_parameter(ControllerKind::kPid, n, pid.base));
+    OptimizerOptions po = options.optimizer;
+    if (!po.checkpoint_path.empty()) po.checkpoint_path += ".pid";
+    auto tuned = tune_one(pid, po);
+    if (!tuned) return tuned.error();
+    out.pid = std::move(*tuned);
+  }
+  out.partial = out.main.optimization.partial || (out.pid && out.pid->optimization.partial) ||
+                interrupt_requested();
+  if (out.partial)
+    out.partial_reason = out.main.optimization.partial ? out.main.optimization.partial_reason
+                                                       : "interrupted (Ctrl-C)";
+
+  // Held-out validation and step responses (skipped after Ctrl-C: the report says partial).
+  if (!interrupt_requested()) {
+    auto objective = TuningObjective::create(problem, options.optimizer.threads);
+    if (!objective) return objective.error();
+    const TuningObjective& obj = **objective;
+    std::vector<std::pair<std::string, ControllerSpec>> specs = {
+        {"paper " + to_string(problem.controller), out.main.paper_spec},
+        {"tuned " + to_string(problem.controller), out.main.tuned_spec}};
+    if (out.pid) specs.push_back({"tuned pid", out.pid->tuned_spec});
+    for (const auto& s : specs) out.validation_labels.push_back(s.first);
+    const ControllerSpec ref = ControllerSpec::paper(problem.reference_controller);
+
+    struct Job {
+      std::size_t row;
+      int col;  ///< −1 = reference
+      Scenario scenario;
+    };
+    std::vector<Job> jobs;
+    for (const auto& ts : options.validation) {
+      std::vector<const ScenarioVariant*> vars;
+      for (const auto& v : ts.variants) vars.push_back(&v);
+      if (vars.empty()) vars.push_back(nullptr);
+      for (const ScenarioVariant* v : vars) {
+        auto sc = build_variant_scenario(ts, v);
+        if (!sc) return sc.error();
+        ValidationRow r;
+        r.scenario = ts.label();
+        r.variant = v ? v->name : "nominal";
+        r.outcomes.resize(specs.size());
+        out.validation.push_back(r);
+        for (int c = -1; c < static_cast<int>(specs.size()); ++c)
+          jobs.push_back({out.validation.size() - 1, c, *sc});
+      }
+    }
+    SimulatorOptions so = problem.sim;
+    so.record_trajectory = false;
+    so.max_wall_seconds = problem.max_sim_seconds;
+    std::vector<Expected<SimulationResult>> runs(jobs.size(), Error{});
+    ThreadPool pool(options.optimizer.threads);
+    pool.run(static_cast<int>(jobs.size()), [&](int j) {
+      const Job& job = jobs[static_cast<std::size_t>(j)];
+      SimulatorOptions jo = so;
+      jo.max_steps = obj.sim_options(job.scenario).max_steps;
+      runs[static_cast<std::size_t>(j)] = simulate(
+          job.scenario, job.col < 0 ? ref : specs[static_cast<std::size_t>(job.col)].second, jo);
+    });
+    std::vector<const Metrics*> reference(out.validation.size(), nullptr);
+    for (std::size_t j = 0; j < jobs.size(); ++j)
+      if (jobs[j].col < 0 && runs[j]) reference[jobs[j].row] = &runs[j]->metrics;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      if (jobs[j].col < 0) continue;
+      ValidationRow& r = out.validation[jobs[j].row];
+      VariantOutcome& o = r.outcomes[static_cast<std::size_t>(jobs[j].col)];
+      o.scenario = r.scenario;
+      o.variant = r.variant;
+      if (!runs[j]) {
+        o.failure = runs[j].message();
+        o.cost = kInf;
+        continue;
+      }
+      o.ok = true;
+      o.metrics = runs[j]->metrics;
+      o.cost = reference[jobs[j].row] ? obj.variant_cost(o.metrics, *reference[jobs[j].row]) : kInf;
+    }
+
+    // Step responses, full length, on a 5 ms grid.
+    SimulatorOptions to = so;
+    to.record_trajectory = true;
+    std::vector<std::pair<std::size_t, std::size_t>> step_jobs;
+    out.steps.resize(options.step_scenarios.size());
+    for (std::size_t s = 0; s < options.step_scenarios.size(); ++s) {
+      out.steps[s].scenario = options.step_scenarios[s];
+      out.steps[s].traces.resize(specs.size());
+      for (std::size_t c = 0; c < specs.size(); ++c) step_jobs.push_back({s, c});
+    }
+    std::vector<Expected<SimulationResult>> step_runs(step_jobs.size(), Error{});
+    pool.run(static_cast<int>(step_jobs.size()), [&](int j) {
+      const auto [s, c] = step_jobs[static_cast<std::size_t>(j)];
+      auto sc = builtin_scenario(options.step_scenarios[s]);
+      if (!sc) return;
+      SimulatorOptions jo = to;
+      jo.max_steps = obj.sim_options(*sc).max_steps;
+      step_runs[static_cast<std::size_t>(j)] = simulate(*sc, specs[c].second, jo);
+    });
+    for (std::size_t j = 0; j < step_jobs.size(); ++j) {
+      const auto [s, c] = step_jobs[j];
+      StepTrace& tr = out.steps[s].traces[c];
+      tr.label = specs[c].first;
+      if (!step_runs[j]) {
+        out.warnings.push_back(fmt::format("step response {} on {} failed: {}", tr.label,
+                                           out.steps[s].scenario, step_runs[j].message()));
+        continue;
+      }
+      const Trajectory& traj = step_runs[j]->trajectory;
+      const std::size_t stride = 5;
+      for (std::size_t k = 0; k < traj.t.size(); k += stride) tr.t.push_back(traj.t[k]);
+      const int m = traj.theta.empty() ? 0 : static_cast<int>(traj.theta.front().size());
+      for (int i = 0; i < m; ++i) {
+        tr.theta.push_back(row(traj.theta, i, stride));
+        tr.theta_bar.push_back(row(traj.theta_bar, i, stride));
+        tr.r.push_back(row(traj.r, i, stride));
+      }
+    }
+  }
+  out.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::string TuningRunResult::BriefReport() const {
+  std::string s = fmt::format("{}: {}", to_string(problem.controller),
+                              main.optimization.BriefReport());
+  s += fmt::format("\n  J paper {:.6g} -> tuned {:.6g}", main.paper_cost, main.tuned_cost);
+  if (pid)
+    s += fmt::format("\npid: {}\n  J default pid {:.6g} -> tuned pid {:.6g}",
+                     pid->optimization.BriefReport(), pid->paper_cost, pid->tuned_cost);
+  for (const auto& w : warnings) s += "\nwarning: " + w;
+  return s;
+}
+
+}  // namespace ermcsi
