@@ -12,10 +12,13 @@
 #include "ermcsi/core/checks.h"
 #include "ermcsi/core/file_io.h"
 #include "ermcsi/core/parse.h"
+#include "ermcsi/design/compensator.h"
 #include "ermcsi/report/filter_report.h"
 #include "ermcsi/verify/osp_conditions.h"
 #include "ermcsi/verify/paper_filters.h"
 #include "ermcsi/verify/passivity.h"
+#include "ermcsi/verify/spr.h"
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -109,6 +112,105 @@ int run_filter(const FilterFlags& f, const CLI::App& sub, const std::string& com
   return run.all_osp() ? cli::kExitOk : cli::kExitVerificationFailed;
 }
 
+struct SprFlags {
+  int dof = 2;
+  double settling_time = 0.3, zeta = 1.0, d = 1.0;
+  std::string a_file, b_file, c_file;
+  bool json = false;
+};
+
+nlohmann::ordered_json finite_or_text(double v) {
+  if (std::isfinite(v)) return v;
+  if (std::isnan(v)) return nullptr;
+  return v > 0 ? "inf" : "-inf";
+}
+
+int run_spr(const SprFlags& f, const CLI::App& sub) {
+  const int files = static_cast<int>(sub.count("--A") + sub.count("--B") + sub.count("--C"));
+  const bool design_flags =
+      sub.count("--dof") + sub.count("--settling-time") + sub.count("--zeta") + sub.count("--d") > 0;
+  if (files != 0 && files != 3)
+    return cli::report_error(kTool, invalid_input("spr: --A, --B and --C go together"));
+  if (files == 3 && design_flags)
+    return cli::report_error(kTool, invalid_input("spr: give either --A/--B/--C or the design flags "
+                                                  "--dof/--settling-time/--zeta/--d, not both"));
+  Eigen::MatrixXd A, B, C;
+  std::string source;
+  if (files == 3) {
+    auto a = read_matrix_file(f.a_file);
+    if (!a) return cli::report_error(kTool, a.error());
+    auto b = read_matrix_file(f.b_file);
+    if (!b) return cli::report_error(kTool, b.error());
+    auto c = read_matrix_file(f.c_file);
+    if (!c) return cli::report_error(kTool, c.error());
+    A = *a;
+    B = *b;
+    C = *c;
+    source = fmt::format("matrices from {}, {}, {}", f.a_file, f.b_file, f.c_file);
+  } else {
+    // The design's triple {Ā, B_E, C_E} (eqs. 14, 15, 20), exactly as ermcsi-design builds it.
+    auto design = synthesize(DesignOptions::paper(f.dof, f.settling_time, f.zeta, f.d));
+    if (!design) return cli::report_error(kTool, design.error());
+    A = design->model.Abar;
+    B = design->model.B_E;
+    C = design->C_E;
+    source = fmt::format("design: dof {}, t_s {} s, zeta {}, d {}", f.dof, format_number(f.settling_time),
+                         format_number(f.zeta), format_number(f.d));
+  }
+  auto matrix = check_spr(A, B, C);
+  if (!matrix) return cli::report_error(kTool, matrix.error());
+  auto channels = check_spr_channels(A, B, C);
+  if (!channels) return cli::report_error(kTool, channels.error());
+  // The exact per-channel verdict (decoupled G only) must agree with the matrix check.
+  const bool agree = !channels->decoupled || channels->spr() == matrix->spr;
+  const bool spr = matrix->spr && agree;
+
+  if (f.json) {
+    nlohmann::ordered_json j;
+    j["spr"] = spr;
+    j["source"] = source;
+    j["matrix_check"] = {{"spr", matrix->spr},
+                         {"hurwitz", matrix->hurwitz},
+                         {"frequency_ok", matrix->frequency_ok},
+                         {"limit_ok", matrix->limit_ok},
+                         {"grid_points", matrix->grid_points},
+                         {"min_eig", finite_or_text(matrix->min_eig)},
+                         {"min_eig_omega", finite_or_text(matrix->min_eig_omega)},
+                         {"limit_min_eig", finite_or_text(matrix->limit_min_eig)},
+                         {"reason", matrix->reason}};
+    j["decoupled"] = channels->decoupled;
+    j["channels"] = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < channels->verdicts.size(); ++i) {
+      const auto& v = channels->verdicts[i];
+      j["channels"].push_back({{"name", channels->channels[i].name},
+                               {"num", channels->channels[i].num},
+                               {"den", channels->channels[i].den},
+                               {"spr", v.spr},
+                               {"relative_degree", v.relative_degree},
+                               {"weighted_index", finite_or_text(v.weighted_index.value)},
+                               {"weighted_index_frequency", finite_or_text(v.weighted_index.frequency)},
+                               {"reason", v.reason}});
+    }
+    j["agree"] = agree;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "triple {A, B_E, C_E} from " << source << "\n";
+    std::cout << "matrix check (spr.h): " << matrix->BriefReport() << "\n";
+    if (!channels->decoupled) {
+      std::cout << fmt::format("exact per-channel check: not applicable, G is coupled (off-diagonal/diagonal "
+                               "numerator ratio {})\n",
+                               format_number(channels->coupling));
+    } else {
+      for (size_t i = 0; i < channels->verdicts.size(); ++i)
+        std::cout << fmt::format("exact {}: {}\n", channels->channels[i].name, channels->verdicts[i].reason);
+      std::cout << (agree ? "matrix and exact per-channel verdicts agree\n"
+                          : "matrix and exact per-channel verdicts DISAGREE\n");
+    }
+    std::cout << (spr ? "result: SPR\n" : "result: NOT SPR\n");
+  }
+  return spr ? cli::kExitOk : cli::kExitVerificationFailed;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,8 +236,22 @@ int main(int argc, char** argv) {
   filter->add_flag("--json", f.json, "print one JSON object instead of text");
   filter->add_option("--report", f.report, "write a Markdown report (and SVG figures beside it) here");
 
+  SprFlags sf;
+  CLI::App* spr = app.add_subcommand(
+      "spr", "Strict positive realness of the design triple {Abar, B_E, C_E} (section III-D, eqs. 14-15)");
+  spr->add_option("--dof", sf.dof, "number of joints m of the paper's design")->capture_default_str();
+  spr->add_option("--settling-time", sf.settling_time, "t_s of the reference model, s (omega_n = 4/t_s)")
+      ->capture_default_str();
+  spr->add_option("--zeta", sf.zeta, "damping ratio of the reference model")->capture_default_str();
+  spr->add_option("--d", sf.d, "free parameter d_i of section IV-C, (0.5, inf)")->capture_default_str();
+  spr->add_option("--A", sf.a_file, "matrix file for A (instead of the design flags)");
+  spr->add_option("--B", sf.b_file, "matrix file for B");
+  spr->add_option("--C", sf.c_file, "matrix file for C");
+  spr->add_flag("--json", sf.json, "print one JSON object instead of text");
+
   return cli::run_main(kTool, app, argc, argv, [&]() -> int {
     if (filter->parsed()) return run_filter(f, *filter, command);
+    if (spr->parsed()) return run_spr(sf, *spr);
     return cli::kExitBadInput;
   });
 }

@@ -329,6 +329,73 @@ Expected<FilterVerdict> check_filter(const TransferFunction& g, const FilterChec
   return v;
 }
 
+Expected<SisoSprVerdict> check_siso_spr(const TransferFunction& g, const FilterCheckOptions& options) {
+  ERMCSI_RETURN_IF_ERROR(options.Validate());
+  SisoSprVerdict v;
+  v.stable = g.asymptotically_stable();
+  v.relative_degree = g.is_zero() ? -1 : g.order() - (static_cast<int>(g.num.size()) - 1);
+  if (g.is_zero()) {
+    v.reason = "G ≡ 0 is not SPR";
+    return v;
+  }
+  AxisRealPart re = real_part_on_axis(from_descending(g.num), from_descending(g.den), options);
+  v.negative_real_bands = negative_bands(re, options);
+  if (v.relative_degree == 1) re.P = re.P * Polynomial{{1.0, 1.0}};
+  v.weighted_index = infimum_on_axis(re, 0.0, kInf, options);
+  const bool positive = v.weighted_index.value > 0.0 && !v.weighted_index.boundary;
+  v.spr = v.stable && v.relative_degree <= 1 && positive;
+  if (!v.stable)
+    v.reason = "not asymptotically stable";
+  else if (v.relative_degree > 1)
+    v.reason = fmt::format("relative degree {} > 1 (ω² Re G(jω) → 0 or below)", v.relative_degree);
+  else if (!positive)
+    v.reason = fmt::format("{} Re G(jω) is not bounded away from 0: infimum {} at {}",
+                           v.relative_degree == 1 ? "(1 + ω²)" : "", num(v.weighted_index.value),
+                           freq(v.weighted_index.frequency));
+  else
+    v.reason = fmt::format("SPR: inf {}Re G(jω) = {} at {}", v.relative_degree == 1 ? "(1 + ω²) " : "",
+                           num(v.weighted_index.value), freq(v.weighted_index.frequency));
+  return v;
+}
+
+bool ChannelSprResult::spr() const {
+  return decoupled && !verdicts.empty() &&
+         std::all_of(verdicts.begin(), verdicts.end(), [](const SisoSprVerdict& v) { return v.spr; });
+}
+
+Expected<ChannelSprResult> check_spr_channels(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                              const Eigen::MatrixXd& C, const FilterCheckOptions& options) {
+  ERMCSI_RETURN_IF_ERROR(options.Validate());
+  if (B.cols() != C.rows() || B.cols() == 0)
+    return invalid_input(fmt::format("state space: B has {} columns but C has {} rows (G must be square)",
+                                     B.cols(), C.rows()));
+  ChannelSprResult r;
+  const Eigen::Index p = B.cols();
+  double diag = 0.0, off = 0.0;
+  for (Eigen::Index i = 0; i < p; ++i)
+    for (Eigen::Index j = 0; j < p; ++j) {
+      auto g = siso_transfer_function(A, B.col(j), C.row(i), 0.0, fmt::format("g_{}{}", i + 1, j + 1));
+      if (!g) return g.error();
+      double m = 0.0;
+      for (double c : g->num) m = std::max(m, std::fabs(c));
+      if (i == j) {
+        diag = std::max(diag, m);
+        r.channels.push_back(*g);
+      } else {
+        off = std::max(off, m);
+      }
+    }
+  r.coupling = diag > 0 ? off / diag : (off > 0 ? kInf : 0.0);
+  r.decoupled = r.coupling <= 1e-10;
+  if (!r.decoupled) return r;
+  for (const auto& g : r.channels) {
+    auto v = check_siso_spr(g, options);
+    if (!v) return v.error();
+    r.verdicts.push_back(*v);
+  }
+  return r;
+}
+
 std::string FilterVerdict::BriefReport() const {
   return fmt::format("{}: {} — {}", filter.name, osp ? "OSP" : "not OSP", reason);
 }

@@ -116,4 +116,30 @@ SisoStateSpace realize(const TransferFunction& g) {
   return ss;
 }
 
+Expected<TransferFunction> siso_transfer_function(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                                                  const Eigen::RowVectorXd& c, double d,
+                                                  std::string name) {
+  const Eigen::Index n = A.rows();
+  if (A.cols() != n || b.size() != n || c.size() != n || n == 0)
+    return invalid_input(fmt::format("state space: sizes A {}x{}, b {}, c {} do not match", A.rows(),
+                                     A.cols(), b.size(), c.size()));
+  if (!A.allFinite() || !b.allFinite() || !c.allFinite() || !std::isfinite(d))
+    return invalid_input("state space: an entry is not finite");
+  // det(sI − A) = s^n + a_1 s^{n−1} + … + a_n, M_0 = I, M_k = A M_{k−1} + a_k I,
+  // a_k = −tr(A M_{k−1})/k; numerator of c adj(sI − A) b is Σ_k (c M_k b) s^{n−1−k}.
+  std::vector<double> den{1.0}, num;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n);
+  for (Eigen::Index k = 1; k <= n; ++k) {
+    num.push_back(c * M * b);
+    const Eigen::MatrixXd AM = A * M;
+    const double ak = -AM.trace() / static_cast<double>(k);
+    den.push_back(ak);
+    M = AM + ak * Eigen::MatrixXd::Identity(n, n);
+  }
+  // c(sI − A)⁻¹b + d = (num + d·den)/den with num padded to degree n.
+  num.insert(num.begin(), 0.0);
+  for (size_t i = 0; i < num.size(); ++i) num[i] += d * den[i];
+  return make_transfer_function(num, den, std::move(name), "state space");
+}
+
 }  // namespace ermcsi

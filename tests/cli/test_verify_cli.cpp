@@ -113,3 +113,44 @@ TEST_CASE("ermcsi-verify filter --report writes the Markdown and its SVGs", "[cl
     CHECK(md.find(std::string("figures/") + svg) != std::string::npos);
   }
 }
+
+TEST_CASE("ermcsi-verify spr: the paper's design triple and matrix files", "[cli][verify]") {
+  // Default design (m = 2, t_s = 0.3 s, ζ = 1, d = 1): per joint g = (c2 s + c1)/(s + ω_n)²,
+  // c1 = 1/ω_n, c2 = d/ω_n², Re g = (c1ω_n² + ((2d − 1)/ω_n) x)/|D|² > 0: SPR, exit 0, and
+  // lim ω² Re g = (2d − 1)/ω_n = 0.075.
+  auto r = run_command(verify() + " spr --json");
+  REQUIRE(r.exit_code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["spr"] == true);
+  CHECK(j["decoupled"] == true);
+  CHECK(j["agree"] == true);
+  REQUIRE(j["channels"].size() == 2);
+  CHECK(j["matrix_check"]["limit_min_eig"].get<double>() == Approx(0.075).epsilon(1e-9));
+  // d = 1/2 exactly (only reachable through matrix files; the design refuses d <= 0.5): the
+  // ω² Re g limit is 0, the boundary: not SPR, exit 1, by both checks.
+  const std::string dir = "/tmp/ermcsi-verify-cli-spr";
+  std::filesystem::create_directories(dir);
+  const double wn = 4.0 / 0.3;
+  {
+    FILE* a = std::fopen((dir + "/A.txt").c_str(), "w");
+    std::fprintf(a, "0 1\n%.17g %.17g\n", -wn * wn, -2 * wn);
+    std::fclose(a);
+    FILE* b = std::fopen((dir + "/B.txt").c_str(), "w");
+    std::fprintf(b, "0\n1\n");
+    std::fclose(b);
+    FILE* c = std::fopen((dir + "/C.txt").c_str(), "w");
+    std::fprintf(c, "%.17g %.17g\n", 1 / wn, 0.5 / (wn * wn));
+    std::fclose(c);
+  }
+  r = run_command(verify() + " spr --json --A " + dir + "/A.txt --B " + dir + "/B.txt --C " + dir + "/C.txt");
+  REQUIRE(r.exit_code == 1);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["spr"] == false);
+  CHECK(j["channels"][0]["spr"] == false);
+  // Bad input: a missing matrix file, mixed flags, d out of range.
+  CHECK(run_command(verify() + " spr --A " + dir + "/A.txt").exit_code == 2);
+  CHECK(run_command(verify() + " spr --d 2 --A " + dir + "/A.txt --B " + dir + "/B.txt --C " + dir + "/C.txt")
+            .exit_code == 2);
+  CHECK(run_command(verify() + " spr --d 0.4").exit_code == 2);
+  CHECK(run_command(verify() + " spr --A /nonexistent --B " + dir + "/B.txt --C " + dir + "/C.txt").exit_code == 2);
+}

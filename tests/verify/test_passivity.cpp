@@ -305,3 +305,31 @@ TEST_CASE("refusals: improper, zero denominator, non-finite, empty, NaN paramete
   o.band = std::make_pair(10.0, 1.0);
   CHECK_FALSE(check_filter(*g, o).ok());
 }
+
+TEST_CASE("exact SISO SPR of the paper's joint triple {A_i, b0, C_E,i}", "[verify][spr-exact]") {
+  // Ā_i = [[0, 1], [−ω_n², −2ζω_n]], b0 = [0, 1]ᵀ, C_E,i = [1/ω_n, d/(ζω_n²)] (eq. 20):
+  // g = (c2 s + c1)/(s² + 2ζω_n s + ω_n²), Re g = (c1ω_n² + (2ζω_n c2 − c1)x)/|D|² with
+  // 2ζω_n c2 − c1 = (2d − 1)/ω_n: SPR ⇔ d > 1/2 (the paper's d_i > 0.5). At d = 1/2 the
+  // ω² Re g limit is 0: the boundary, not SPR.
+  const double wn = 4.0 / 0.3, zeta = 1.0;
+  Eigen::MatrixXd A(2, 2);
+  A << 0, 1, -wn * wn, -2 * zeta * wn;
+  const Eigen::VectorXd b = Eigen::Vector2d(0, 1);
+  for (double d : {1.0, 0.5, 0.4}) {
+    Eigen::RowVectorXd c(2);
+    c << 1 / wn, d / (zeta * wn * wn);
+    auto g = siso_transfer_function(A, b, c);
+    REQUIRE(g.ok());
+    REQUIRE(g->num.size() == 2);
+    CHECK(g->num[0] == Approx(d / (zeta * wn * wn)).epsilon(1e-12));
+    CHECK(g->den[2] == Approx(wn * wn).epsilon(1e-12));
+    auto v = check_siso_spr(*g);
+    REQUIRE(v.ok());
+    INFO("d = " << d << ": " << v->reason);
+    CHECK(v->spr == (d > 0.5));
+    CHECK(v->relative_degree == 1);
+  }
+  // 1/(s+1)² has relative degree 2: never SPR. (s+2)/(s+1): biproper, Re >= 1: SPR.
+  CHECK_FALSE(check_siso_spr(*make_transfer_function({1}, {1, 2, 1}))->spr);
+  CHECK(check_siso_spr(*make_transfer_function({1, 2}, {1, 1}))->spr);
+}

@@ -114,6 +114,37 @@ AxisRealPart real_part_on_axis(const Polynomial& a, const Polynomial& b,
 IndexResult infimum_on_axis(const AxisRealPart& f, double x_low, double x_high,
                             const FilterCheckOptions& options = {});
 
+/// Exact strict-positive-realness verdict of a SISO G (the triple {Ā_i, b0, C_E,i} of one
+/// decoupled joint, section III-D eqs. 14–15), with the same polynomial machinery:
+/// SPR ⇔ stable, and either G(∞) > 0 and inf Re G(jω) > 0, or G strictly proper of relative
+/// degree 1 with inf_ω (1 + ω²/ω_c²) Re G(jω) > 0 (ω_c = 1 rad/s; this also requires
+/// lim ω² Re G(jω) > 0, Khalil Lemma 6.1).
+struct SisoSprVerdict {
+  bool spr = false;
+  bool stable = false;
+  int relative_degree = 0;
+  IndexResult weighted_index;  ///< inf (1 + ω²) Re G(jω) (relative degree 1) or inf Re G(jω)
+  std::vector<FrequencyBand> negative_real_bands;
+  std::string reason;
+};
+Expected<SisoSprVerdict> check_siso_spr(const TransferFunction& g,
+                                        const FilterCheckOptions& options = {});
+
+/// Exact per-channel SPR of a square G(s) = C (sI − A)⁻¹ B whose transfer matrix is diagonal
+/// (the paper's decoupled joints): then G is SPR iff every diagonal g_ii is. `decoupled` is
+/// false (and `verdicts` empty) when an off-diagonal g_ij has a numerator coefficient above
+/// 1e-10 of the largest diagonal one; only a matrix check (spr.h) applies then.
+struct ChannelSprResult {
+  bool decoupled = false;
+  double coupling = 0.0;  ///< max |off-diagonal numerator coeff| / max |diagonal numerator coeff|
+  std::vector<TransferFunction> channels;  ///< g_ii, named "g_11", "g_22", …
+  std::vector<SisoSprVerdict> verdicts;
+  bool spr() const;
+};
+Expected<ChannelSprResult> check_spr_channels(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                              const Eigen::MatrixXd& C,
+                                              const FilterCheckOptions& options = {});
+
 /// Frequency intervals within [0, ∞) where f < 0.
 std::vector<FrequencyBand> negative_bands(const AxisRealPart& f,
                                           const FilterCheckOptions& options = {});

@@ -55,4 +55,12 @@ struct SisoStateSpace {
 };
 SisoStateSpace realize(const TransferFunction& g);
 
+/// G(s) = c (sI − A)⁻¹ b + d of one input/output pair, by the Faddeev–LeVerrier recursion
+/// (adj(sI − A) = Σ s^{n−1−k} M_k). No cancellation of uncontrollable/unobservable modes.
+/// Adequate for the small, well-scaled A of the reference model (n <= ~12). Errors on sizes
+/// or non-finite entries.
+Expected<TransferFunction> siso_transfer_function(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                                                  const Eigen::RowVectorXd& c, double d = 0.0,
+                                                  std::string name = "G");
+
 }  // namespace ermcsi
