@@ -1,6 +1,136 @@
-// Placeholder main replaced by the design CLI (issue 2).
+// ermcsi-design synthesize: the reference model, the Lyapunov solve (eq. 14) and the
+// compensator C_E (eqs. 15, 20), with every check. Defaults reproduce the paper (section IV).
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+
 #include "cli_common.h"
+#include "ermcsi/config/design_config.h"
+#include "ermcsi/core/file_io.h"
+#include "ermcsi/core/parse.h"
+#include "ermcsi/design/compensator.h"
+#include "ermcsi/report/design_report.h"
+
+namespace {
+
+using namespace ermcsi;
+
+constexpr const char* kTool = "ermcsi-design";
+
+struct Flags {
+  std::string config, abar, q, report;
+  int dof = 0, order = 0;
+  std::string settling_time, wn, zeta, coeffs, d;
+  double condition_warning = 0.0;
+  bool json = false;
+};
+
+Status list_flag(const CLI::App& app, const char* name, const std::string& text,
+                 std::optional<std::vector<double>>* out) {
+  if (app.count(name) == 0) return Status::Ok();
+  auto v = parse_coefficient_list(text, name);
+  if (!v) return v.error();
+  *out = std::move(*v);
+  return Status::Ok();
+}
+
+Expected<DesignOverrides> flag_layer(const CLI::App& app, const Flags& f) {
+  DesignOverrides layer;
+  layer.field_prefix = "--";
+  if (app.count("--dof")) layer.dof = f.dof;
+  if (app.count("--order")) layer.order = f.order;
+  ERMCSI_RETURN_IF_ERROR(list_flag(app, "--settling-time", f.settling_time, &layer.settling_time));
+  ERMCSI_RETURN_IF_ERROR(list_flag(app, "--wn", f.wn, &layer.wn));
+  ERMCSI_RETURN_IF_ERROR(list_flag(app, "--zeta", f.zeta, &layer.zeta));
+  ERMCSI_RETURN_IF_ERROR(list_flag(app, "--coeffs", f.coeffs, &layer.coeffs));
+  ERMCSI_RETURN_IF_ERROR(list_flag(app, "--d", f.d, &layer.d));
+  if (app.count("--abar")) layer.abar_path = f.abar;
+  if (app.count("--q")) layer.q = f.q;
+  if (app.count("--condition-warning")) layer.condition_warning = f.condition_warning;
+  return layer;
+}
+
+int synthesize_command(const CLI::App& app, const Flags& f, const std::string& command) {
+  // Refuse an unwritable report path before any work.
+  if (!f.report.empty())
+    for (const std::string& path : {f.report, design_report_svg_path(f.report)}) {
+      const Status writable = check_writable(path);
+      if (!writable) return cli::report_error(kTool, writable.error());
+    }
+  DesignOptions options = DesignOptions::paper();
+  bool d_given = app.count("--d") > 0;
+  if (!f.config.empty()) {
+    auto file = read_design_overrides(f.config);
+    if (!file) return cli::report_error(kTool, file.error());
+    d_given = d_given || file->d.has_value();
+    const Status s = apply_design_overrides(*file, &options);
+    if (!s) return cli::report_error(kTool, s.error());
+  }
+  auto flags = flag_layer(app, f);
+  if (!flags) return cli::report_error(kTool, flags.error());
+  const Status s = apply_design_overrides(*flags, &options);
+  if (!s) return cli::report_error(kTool, s.error());
+  if (d_given && options.q != QChoice::kPaper)
+    return cli::report_error(
+        kTool, invalid_input(fmt::format("--d: d is only used with --q paper (Q is '{}' here)",
+                                         to_string(options.q))));
+
+  auto result = synthesize(options);
+  if (!result) return cli::report_error(kTool, result.error());
+
+  // The report first: if it cannot be written, the run is an error and prints no result.
+  if (!f.report.empty()) {
+    const Status w = write_report_bundle(design_report_files(*result, f.report, command));
+    if (!w) return cli::report_error(kTool, w.error());
+  }
+  if (f.json)
+    std::cout << design_result_json(*result).dump(2) << "\n";
+  else
+    std::cout << result->FullReport();
+  if (!result->spr || !result->all_passed()) {
+    std::string reason;
+    for (const auto& c : result->checks)
+      if (!c.passed && !c.warning_only) reason += (reason.empty() ? "" : ", ") + c.name;
+    std::fprintf(stderr, "%s: verification failed: {Ā, B_E, C_E} is %s (failed: %s)\n", kTool,
+                 result->spr ? "SPR but a check failed" : "not SPR",
+                 reason.empty() ? result->spr_verdict.reason.c_str() : reason.c_str());
+    return cli::kExitVerificationFailed;
+  }
+  return cli::kExitOk;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"ermcsi-design"};
-  return ermcsi::cli::run_main("ermcsi-design", app, argc, argv, [] { return 0; });
+  CLI::App app{"ermcsi-design: synthesize the output error compensator C_E of the generalized "
+               "Er-MCSI controller (Lyapunov equation, eqs. 14, 15, 20) and prove {Ā, B_E, C_E} "
+               "SPR. Exit 0: SPR and every check passed; 1: a check failed; 2: bad input."};
+  app.require_subcommand(1);
+  CLI::App* syn = app.add_subcommand(
+      "synthesize", "Build the reference model, solve Āᵀ P + P Ā = −Q and form C_E = B_Eᵀ P. "
+                    "Defaults reproduce the paper: m = 2, n = 2, t_s = 0.3 s, ζ = 1, Q = paper, d = 1.");
+  Flags f;
+  syn->add_option("--config", f.config, "TOML file with a [design] table; flags override it")
+      ->check(CLI::ExistingFile);
+  syn->add_option("--dof", f.dof, "m, number of joints [1, 64] (default 2)");
+  syn->add_option("--order", f.order, "n, order of each joint block [1, 16] (default 2)");
+  syn->add_option("--settling-time", f.settling_time,
+                  "t_s [s] > 0, one for all joints or 'a,b,...' per joint; ω_n = 4/t_s (n = 2)");
+  syn->add_option("--wn", f.wn, "ω_n [rad/s] > 0 instead of --settling-time (n = 2), or per joint");
+  syn->add_option("--zeta", f.zeta, "damping ratio ζ > 0 (default 1), or per joint");
+  syn->add_option("--coeffs", f.coeffs,
+                  "\"a1,...,an\": characteristic polynomial sⁿ + a_n sⁿ⁻¹ + … + a_1, every joint");
+  syn->add_option("--abar", f.abar, "matrix file with a full Hurwitz mn x mn Ā (coupled model)");
+  syn->add_option("--q", f.q, "paper (n = 2) | identity | FILE (symmetric positive definite)");
+  syn->add_option("--d", f.d, "d of section IV-C, > 0.5 (default 1), or per joint; --q paper only");
+  syn->add_option("--condition-warning", f.condition_warning,
+                  "warn when the condition estimate exceeds this (default 1e8)");
+  syn->add_flag("--json", f.json, "print one JSON object on stdout instead of the text summary");
+  syn->add_option("--report", f.report, "write a Markdown report (and its SVG figure) to PATH");
+  const std::string command = cli::command_line(argc, argv);
+  return cli::run_main(kTool, app, argc, argv,
+                       [&] { return synthesize_command(*syn, f, command); });
 }

@@ -2,4 +2,5 @@
 ermcsi_stage(config
   SOURCES
     toml_reader.cpp
+    design_config.cpp
   DEPS ermcsi_report tomlplusplus::tomlplusplus)

@@ -180,7 +180,9 @@ Expected<DesignResult> synthesize(const DesignOptions& options) {
   r.min_eig_Q = min_eig(r.Q);
   r.kyp_error = relative_difference(r.P * r.model.B_E, r.C_E.transpose());
 
-  auto verdict = check_spr(r.model.Abar, r.model.B_E, r.C_E, options.spr);
+  SprCheckOptions spr_options = options.spr;
+  spr_options.keep_samples = true;  // the report plots them
+  auto verdict = check_spr(r.model.Abar, r.model.B_E, r.C_E, spr_options);
   if (!verdict) return verdict.error();
   r.spr_verdict = std::move(*verdict);
   r.hurwitz = r.spr_verdict.hurwitz;

@@ -9,5 +9,6 @@ ermcsi_stage(report
   SOURCES
     svg_plot.cpp
     markdown.cpp
+    design_report.cpp
     filter_report.cpp
   DEPS ${report_deps})

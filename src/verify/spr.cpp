@@ -188,6 +188,10 @@ Expected<SprVerdict> check_spr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
     const double e = min_eig_hermitian(0.5 * (G + G.adjoint()));
     const double weighted = (1.0 + (w / v.omega_scale) * (w / v.omega_scale)) * e;
     if (w == 0.0) v.dc_min_eig = e;
+    if (options.keep_samples && w > 0.0) {
+      v.sample_omega.push_back(w);
+      v.sample_min_eig.push_back(e);
+    }
     if (e < v.min_eig) {
       v.min_eig = e;
       v.min_eig_omega = w;

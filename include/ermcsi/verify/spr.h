@@ -17,6 +17,7 @@
 #include <Eigen/Dense>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ermcsi/core/status.h"
 
@@ -35,6 +36,8 @@ struct SprCheckOptions {
   double relative_tolerance = 1e-12;
   /// Feedthrough D (p x p); unset means D = 0 (strictly proper).
   std::optional<Eigen::MatrixXd> D;
+  /// Keep every grid point's λ_min(He G(jω)) in the verdict (for plots).
+  bool keep_samples = false;
 
   Status Validate() const;
 };
@@ -60,6 +63,8 @@ struct SprVerdict {
   double cb_asymmetry = 0;        ///< ‖CB − (CB)ᵀ‖_F / ‖CB‖_F (strictly proper part of (3))
   double limit_min_eig = 0;       ///< λ_min(lim ω² Mᵀ He G(jω) M); 0 when He D ≻ 0
   std::string reason;             ///< empty when SPR, else the first failing condition
+  /// With keep_samples: the grid (ω > 0 points only) and λ_min(He G(jω)) at each.
+  std::vector<double> sample_omega, sample_min_eig;
 
   std::string BriefReport() const;
 };

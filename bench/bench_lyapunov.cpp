@@ -1,0 +1,54 @@
+// Time per Lyapunov solve (eq. 14): the 4x4 paper case and a 60x60 dense Hurwitz case, with and
+// without the condition estimate's share (the SVD of the n² Kronecker operator for n <= 16, the
+// 1-norm estimator above).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "ermcsi/design/compensator.h"
+#include "ermcsi/design/lyapunov.h"
+
+namespace {
+
+Eigen::MatrixXd dense_hurwitz(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::MatrixXd M(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M(i, j) = g(rng) / std::sqrt(double(n));
+  // Shift the spectrum (radius ~1) into the left half plane.
+  return M - 2.0 * Eigen::MatrixXd::Identity(n, n);
+}
+
+void BM_LyapunovPaper4x4(benchmark::State& state) {
+  auto r = ermcsi::synthesize(ermcsi::DesignOptions::paper());
+  const Eigen::MatrixXd A = r->model.Abar, Q = r->Q;
+  for (auto _ : state) benchmark::DoNotOptimize(ermcsi::solve_lyapunov(A, Q));
+}
+BENCHMARK(BM_LyapunovPaper4x4);
+
+void BM_LyapunovDense60(benchmark::State& state) {
+  const Eigen::MatrixXd A = dense_hurwitz(60, 42);
+  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(60, 60);
+  for (auto _ : state) benchmark::DoNotOptimize(ermcsi::solve_lyapunov(A, Q));
+}
+BENCHMARK(BM_LyapunovDense60)->Unit(benchmark::kMillisecond);
+
+void BM_LyapunovDense60NoRefinement(benchmark::State& state) {
+  const Eigen::MatrixXd A = dense_hurwitz(60, 42);
+  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(60, 60);
+  ermcsi::LyapunovOptions o;
+  o.refinement_steps = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(ermcsi::solve_lyapunov(A, Q, o));
+}
+BENCHMARK(BM_LyapunovDense60NoRefinement)->Unit(benchmark::kMillisecond);
+
+void BM_SynthesizePaper(benchmark::State& state) {
+  const auto o = ermcsi::DesignOptions::paper();
+  for (auto _ : state) benchmark::DoNotOptimize(ermcsi::synthesize(o));
+}
+BENCHMARK(BM_SynthesizePaper)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

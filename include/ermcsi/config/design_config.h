@@ -1,0 +1,57 @@
+// Settings of `ermcsi-design synthesize` from a TOML file ([design] table) and from the command
+// line, as one layered type: DesignOverrides is what one layer gives; apply_design_overrides
+// puts it on top of DesignOptions, so "flags override the file" is just applying twice.
+//
+// TOML format (every key optional; unknown keys are errors):
+//   [design]
+//   dof = 2                  # m, [1, 64]
+//   order = 2                # n, [1, 16]; inferred from coeffs when absent
+//   settling_time = 0.3      # t_s [s], number or one per joint (n = 2; ω_n = 4/t_s, IV-B)
+//   wn = 13.3                # ω_n [rad/s], number or per joint (n = 2), instead of t_s
+//   zeta = 1.0               # ζ, number or per joint
+//   coeffs = [6, 11, 6]      # [ā_1 … ā_n] for every joint, instead of t_s / ω_n
+//   abar = "abar.txt"        # full mn x mn Ā matrix file (coupled model), relative to this file
+//   q = "paper"              # "paper" | "identity" | a matrix file (relative to this file)
+//   d = 1.0                  # d of section IV-C, number or per joint, (0.5, inf)
+//   condition_warning = 1e8
+//   residual_tolerance = 1e-12
+//   [[design.joint]]         # optional, one table per joint instead of the model keys above
+//   settling_time = 0.3      # or wn, or coeffs; plus zeta
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ermcsi/core/status.h"
+#include "ermcsi/design/compensator.h"
+
+namespace ermcsi {
+
+/// What one layer (a TOML file, or the flags) sets. Unset fields leave the options below alone.
+struct DesignOverrides {
+  std::optional<int> dof, order;
+  std::optional<std::vector<double>> settling_time, wn, zeta, coeffs, d;
+  std::optional<std::vector<JointModelSpec>> joints;  ///< per-joint tables
+  std::optional<std::string> abar_path;  ///< matrix file
+  std::optional<std::string> q;          ///< "paper", "identity" or a matrix file
+  std::optional<double> condition_warning, residual_tolerance;
+  std::string base_dir;  ///< relative file paths are resolved against this ("" = cwd)
+  /// How fields are named in messages: "design." for TOML, "--" for flags.
+  std::string field_prefix;
+};
+
+/// Applies one layer. A model given in this layer (settling_time / wn / coeffs / joints / abar)
+/// replaces the model below; zeta alone adjusts the existing joints. Order is set to 2 by
+/// settling_time / wn and to the length of coeffs unless this layer sets it. Errors name the
+/// field: conflicting keys, unreadable matrix files, list lengths that fit no joint count.
+Status apply_design_overrides(const DesignOverrides& layer, DesignOptions* options);
+
+/// Reads the [design] table of a TOML document (strict: unknown keys are errors).
+Expected<DesignOverrides> read_design_overrides(const std::string& path);
+
+/// DesignOptions::paper() with the file applied on top; validated.
+Expected<DesignOptions> load_design_config(const std::string& path);
+
+}  // namespace ermcsi

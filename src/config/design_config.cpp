@@ -1,0 +1,221 @@
+#include "ermcsi/config/design_config.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "ermcsi/config/toml_reader.h"
+#include "ermcsi/core/parse.h"
+
+namespace ermcsi {
+namespace {
+
+std::string field(const DesignOverrides& layer, std::string key) {
+  if (layer.field_prefix == "--")
+    for (char& c : key)
+      if (c == '_') c = '-';
+  return layer.field_prefix + key;
+}
+
+std::string resolve(const DesignOverrides& layer, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || layer.base_dir.empty()) return path;
+  return (std::filesystem::path(layer.base_dir) / p).string();
+}
+
+Expected<Eigen::MatrixXd> read_matrix(const DesignOverrides& layer, const std::string& key,
+                                      const std::string& path) {
+  auto m = read_matrix_file(resolve(layer, path));
+  if (!m) return invalid_input(field(layer, key) + ": " + m.message());
+  return m;
+}
+
+// Value k of a list that holds one value for all joints or one per joint.
+double pick(const std::vector<double>& v, std::size_t k) { return v.size() == 1 ? v[0] : v[k]; }
+
+}  // namespace
+
+Status apply_design_overrides(const DesignOverrides& layer, DesignOptions* options) {
+  ReferenceModelOptions& model = options->model;
+  const bool has_ts = layer.settling_time.has_value(), has_wn = layer.wn.has_value();
+  const bool has_coeffs = layer.coeffs.has_value(), has_joints = layer.joints.has_value();
+  const bool has_abar = layer.abar_path.has_value();
+  if (has_ts && has_wn)
+    return invalid_input(fmt::format("{}: give either {} or {}, not both",
+                                     field(layer, "settling_time"), field(layer, "settling_time"),
+                                     field(layer, "wn")));
+  if (has_coeffs && (has_ts || has_wn))
+    return invalid_input(fmt::format("{}: give either coeffs or {} / {}, not both",
+                                     field(layer, "coeffs"), field(layer, "settling_time"),
+                                     field(layer, "wn")));
+  if (has_abar && (has_ts || has_wn || has_coeffs || has_joints))
+    return invalid_input(fmt::format(
+        "{}: a full Ā matrix replaces settling_time / wn / coeffs / joint; give only one",
+        field(layer, "abar")));
+  if (has_joints && (has_ts || has_wn || has_coeffs))
+    return invalid_input(fmt::format(
+        "{}: per-joint tables replace the top-level settling_time / wn / coeffs; give one",
+        field(layer, "joint")));
+
+  if (layer.dof) model.dof = *layer.dof;
+  if (layer.order) {
+    model.order = *layer.order;
+  } else if (has_coeffs) {
+    model.order = static_cast<int>(layer.coeffs->size());
+  } else if (has_ts || has_wn) {
+    model.order = 2;
+  } else if (has_joints && !layer.joints->empty()) {
+    const JointModelSpec& first = layer.joints->front();
+    model.order = first.coeffs.empty() ? 2 : static_cast<int>(first.coeffs.size());
+  }
+
+  if (has_abar) {
+    auto m = read_matrix(layer, "abar", *layer.abar_path);
+    if (!m) return m.error();
+    model.abar = std::move(*m);
+    model.joints.clear();
+    if (layer.zeta)
+      return invalid_input(fmt::format("{}: has no effect with a full Ā matrix ({})",
+                                       field(layer, "zeta"), field(layer, "abar")));
+  } else if (has_ts || has_wn) {
+    const std::vector<double>& values = has_ts ? *layer.settling_time : *layer.wn;
+    const std::string key = has_ts ? "settling_time" : "wn";
+    std::size_t count = values.size();
+    if (layer.zeta && layer.zeta->size() != 1) {
+      if (count != 1 && count != layer.zeta->size())
+        return invalid_input(fmt::format("{}: {} values, but {} has {}", field(layer, "zeta"),
+                                         layer.zeta->size(), field(layer, key), count));
+      count = layer.zeta->size();
+    }
+    const std::vector<JointModelSpec> previous = model.abar ? std::vector<JointModelSpec>{} : model.joints;
+    std::vector<JointModelSpec> joints(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      JointModelSpec& s = joints[k];
+      (has_ts ? s.settling_time : s.wn) = pick(values, k);
+      if (layer.zeta)
+        s.zeta = pick(*layer.zeta, k);
+      else if (previous.size() == 1)
+        s.zeta = previous[0].zeta;  // keep a ζ set by the layer below
+      else if (k < previous.size())
+        s.zeta = previous[k].zeta;
+    }
+    model.joints = std::move(joints);
+    model.abar.reset();
+  } else if (has_coeffs) {
+    model.joints = {JointModelSpec{std::nullopt, std::nullopt, 1.0, *layer.coeffs}};
+    model.abar.reset();
+    if (layer.zeta)
+      return invalid_input(fmt::format("{}: has no effect with {} (ζ is part of the polynomial)",
+                                       field(layer, "zeta"), field(layer, "coeffs")));
+  } else if (has_joints) {
+    model.joints = *layer.joints;
+    model.abar.reset();
+    if (layer.zeta)
+      return invalid_input(fmt::format("{}: set zeta inside each joint table instead",
+                                       field(layer, "zeta")));
+  } else if (layer.zeta) {
+    if (model.abar)
+      return invalid_input(fmt::format("{}: has no effect with a full Ā matrix",
+                                       field(layer, "zeta")));
+    const std::vector<double>& z = *layer.zeta;
+    if (z.size() != 1) {
+      if (model.joints.size() == 1) model.joints.resize(z.size(), model.joints[0]);
+      if (model.joints.size() != z.size())
+        return invalid_input(fmt::format("{}: {} values, but the model has {} joint specs",
+                                         field(layer, "zeta"), z.size(), model.joints.size()));
+    }
+    for (std::size_t k = 0; k < model.joints.size(); ++k) model.joints[k].zeta = pick(z, k);
+  }
+
+  if (layer.d) options->d = *layer.d;
+  if (layer.q) {
+    if (*layer.q == "paper") {
+      options->q = QChoice::kPaper;
+    } else if (*layer.q == "identity") {
+      options->q = QChoice::kIdentity;
+    } else {
+      auto m = read_matrix(layer, "q", *layer.q);
+      if (!m) return m.error();
+      options->q = QChoice::kExplicit;
+      options->q_matrix = std::move(*m);
+    }
+  }
+  if (layer.condition_warning) options->condition_warning = *layer.condition_warning;
+  if (layer.residual_tolerance) options->residual_tolerance = *layer.residual_tolerance;
+  return Status::Ok();
+}
+
+Expected<DesignOverrides> read_design_overrides(const std::string& path) {
+  auto doc = TomlDocument::parse_file(path);
+  if (!doc) return doc.error();
+  TableReader root(*doc);
+  std::optional<TableReader> design;
+  ERMCSI_RETURN_IF_ERROR(root.get_table("design", &design));
+  DesignOverrides layer;
+  layer.field_prefix = "design.";
+  layer.base_dir = std::filesystem::path(path).parent_path().string();
+  if (design) {
+    const TableReader& t = *design;
+    auto get_int = [&t](const char* key, std::optional<int>* out) -> Status {
+      int v = 0;
+      ERMCSI_RETURN_IF_ERROR(t.get_int(key, &v));
+      if (t.has(key)) *out = v;
+      return Status::Ok();
+    };
+    auto get_list = [&t](const char* key, bool allow_scalar,
+                         std::optional<std::vector<double>>* out) -> Status {
+      std::vector<double> v;
+      ERMCSI_RETURN_IF_ERROR(allow_scalar ? t.get_number_or_list(key, &v)
+                                          : t.get_number_list(key, &v));
+      if (t.has(key)) {
+        if (v.empty()) return t.error_at(key, "must not be empty");
+        *out = std::move(v);
+      }
+      return Status::Ok();
+    };
+    auto get_str = [&t](const char* key, std::optional<std::string>* out) -> Status {
+      std::string v;
+      ERMCSI_RETURN_IF_ERROR(t.get_string(key, &v));
+      if (t.has(key)) *out = v;
+      return Status::Ok();
+    };
+    ERMCSI_RETURN_IF_ERROR(get_int("dof", &layer.dof));
+    ERMCSI_RETURN_IF_ERROR(get_int("order", &layer.order));
+    ERMCSI_RETURN_IF_ERROR(get_list("settling_time", true, &layer.settling_time));
+    ERMCSI_RETURN_IF_ERROR(get_list("wn", true, &layer.wn));
+    ERMCSI_RETURN_IF_ERROR(get_list("zeta", true, &layer.zeta));
+    ERMCSI_RETURN_IF_ERROR(get_list("coeffs", false, &layer.coeffs));
+    ERMCSI_RETURN_IF_ERROR(get_list("d", true, &layer.d));
+    ERMCSI_RETURN_IF_ERROR(get_str("abar", &layer.abar_path));
+    ERMCSI_RETURN_IF_ERROR(get_str("q", &layer.q));
+    ERMCSI_RETURN_IF_ERROR(t.get_number("condition_warning", &layer.condition_warning));
+    ERMCSI_RETURN_IF_ERROR(t.get_number("residual_tolerance", &layer.residual_tolerance));
+    std::vector<TableReader> joints;
+    ERMCSI_RETURN_IF_ERROR(t.get_table_array("joint", &joints));
+    if (t.has("joint")) {
+      std::vector<JointModelSpec> specs;
+      for (const TableReader& j : joints) {
+        JointModelSpec s;
+        ERMCSI_RETURN_IF_ERROR(j.get_number("settling_time", &s.settling_time));
+        ERMCSI_RETURN_IF_ERROR(j.get_number("wn", &s.wn));
+        ERMCSI_RETURN_IF_ERROR(j.get_number("zeta", &s.zeta));
+        ERMCSI_RETURN_IF_ERROR(j.get_number_list("coeffs", &s.coeffs));
+        specs.push_back(std::move(s));
+      }
+      layer.joints = std::move(specs);
+    }
+  }
+  ERMCSI_RETURN_IF_ERROR(root.finish());
+  return layer;
+}
+
+Expected<DesignOptions> load_design_config(const std::string& path) {
+  auto layer = read_design_overrides(path);
+  if (!layer) return layer.error();
+  DesignOptions options = DesignOptions::paper();
+  ERMCSI_RETURN_IF_ERROR(apply_design_overrides(*layer, &options));
+  ERMCSI_RETURN_IF_ERROR(options.Validate());
+  return options;
+}
+
+}  // namespace ermcsi
