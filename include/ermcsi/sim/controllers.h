@@ -1,0 +1,110 @@
+// The controllers compared in the paper, as const models whose state the simulator owns:
+//  - generalized Er-MCSI (eqs. (7)–(9), (13), (18), (19)) with any proper G_P, G_F; the paper's
+//    type 1 (eq. (21)) and type 2 (eq. (22)) filters;
+//  - standard Er-MCSI (eq. (4)): x_I = C ∫x_PE, an m x m gain K_I and K_E on x_PE;
+//  - MCS (eqs. (1)–(2)): gains on the measured state x and the reference r;
+//  - a per-joint PID on the model-following error θ̄ − θ (optional anti-windup), the baseline.
+#pragma once
+
+#include <Eigen/Dense>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ermcsi/core/status.h"
+#include "ermcsi/verify/paper_filters.h"
+#include "ermcsi/verify/transfer_function.h"
+
+namespace ermcsi {
+
+enum class ControllerKind {
+  kType1,        ///< generalized Er-MCSI, G_P = G_F = β + α/(q + ε)          eq. (21)
+  kType2,        ///< generalized Er-MCSI, G_P = β/(γ²q² + τγq + 1)            eq. (22)
+  kGeneralized,  ///< generalized Er-MCSI with ControllerSpec::g_p, g_f      eq. (18)
+  kErMcsi,       ///< standard Er-MCSI, u = K_I x_I + K_E x_PE, PI laws β + α/q  eq. (4)
+  kMcs,          ///< MCS, u = K x + K_r r, PI laws β + α/q                   eqs. (1)–(2)
+  kPid,          ///< per-joint PID on θ̄ − θ
+};
+
+/// "type1", "type2", "generalized", "ermcsi", "mcs", "pid"; the error names `field`.
+Expected<ControllerKind> parse_controller_kind(const std::string& text, const std::string& field);
+std::string to_string(ControllerKind kind);
+
+/// What to control with. Defaults are the paper's (section IV-E).
+struct ControllerSpec {
+  ControllerKind kind = ControllerKind::kType2;
+  /// α, β, ε, ε0, γ, τ of eqs. (8), (21), (22). For kErMcsi and kMcs only α, β are used (PI law).
+  FilterParameters filters;
+  /// d_i of the compensator C_E (section IV-C, eq. (20)), (0.5, inf); used by every kind but PID.
+  double d = 1.0;
+  /// kGeneralized only: any proper G_P and G_F (eq. (18)).
+  std::optional<TransferFunction> g_p, g_f;
+  /// kPid only: one gain per joint, N m/rad, N m/(rad s), N m s/rad, [0, inf).
+  std::vector<double> kp = {600.0, 80.0}, ki = {1500.0, 200.0}, kd = {40.0, 5.0};
+  /// kPid only: conditional integration (stop integrating while the output saturates in the
+  /// direction of the error).
+  bool anti_windup = false;
+
+  /// Checks the fields the kind uses; `dof` sizes the PID gain lists. Messages name the field.
+  Status Validate(int dof) const;
+  static ControllerSpec paper(ControllerKind kind);
+};
+
+/// Signals a controller sees at one instant (pointers into the simulator's buffers).
+struct ControllerSignals {
+  const double* x_meas = nullptr;  ///< measured plant state [θ1, θ̇1, θ2, θ̇2, ...], mn
+  const double* x_bar = nullptr;   ///< reference model state, mn (eq. (6))
+  const double* r = nullptr;       ///< reference input, m
+};
+
+/// Partial derivatives of the controller's output u (m) and state derivative ċ (nc) at one point.
+struct ControllerJacobian {
+  Eigen::MatrixXd du_dxmeas, du_dxbar, du_dc;     ///< m x mn, m x mn, m x nc
+  Eigen::MatrixXd dc_dxmeas, dc_dxbar, dc_dc;     ///< nc x mn, nc x mn, nc x nc
+};
+
+/// A contiguous range of the controller state with one absolute tolerance class.
+struct StateBlock {
+  std::string name;  ///< e.g. "x_FE", "K_P filter", "K_F filter", "PID integral"
+  int offset = 0, size = 0;
+  bool gain = false;  ///< adaptive-gain filter states (scaled to gain units, N m/rad)
+  /// Gain blocks: order of the filter; the block is a sequence of independent filters of this
+  /// order (∂ż/∂z is block diagonal), which the Schur-complement solver exploits.
+  int filter_order = 0;
+};
+
+/// A gain matrix reconstructed from the state (e.g. K_F of eq. (19)).
+struct GainMatrix {
+  std::string name;
+  Eigen::MatrixXd full;     ///< the whole gain, G{y_E sᵀ}
+  Eigen::MatrixXd dynamic;  ///< the strictly proper (integrator-like) part of the filter output
+};
+
+/// A controller model: const once built, it declares the state it owns and evaluates
+/// u = controller(signals, c) and ċ; the simulator advances c. Thread-safe (no mutable state).
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  virtual int dof() const = 0;
+  virtual int num_states() const = 0;
+  virtual std::vector<StateBlock> state_blocks() const = 0;
+  /// u (m, commanded torque before saturation) and, when c_dot != nullptr, ċ (nc).
+  virtual void evaluate(const ControllerSignals& s, const double* c, double* u,
+                        double* c_dot) const = 0;
+  /// Analytic partial derivatives at (s, c). `jac` is resized as needed.
+  virtual void jacobian(const ControllerSignals& s, const double* c,
+                        ControllerJacobian* jac) const = 0;
+  /// The adaptive gains at (s, c): index 0 is "K_P"-like (on x_PE or x), index 1 "K_F"-like
+  /// (on x_FE, x_I or r). Empty for PID.
+  virtual std::vector<GainMatrix> gains(const ControllerSignals& s, const double* c) const = 0;
+};
+
+/// Builds the controller for `spec` with compensator C_E (m x mn, eq. (15)/(20)) and the torque
+/// limits u_L (m; used by the PID anti-windup). Validates `spec`.
+Expected<std::shared_ptr<const Controller>> make_controller(const ControllerSpec& spec,
+                                                            const Eigen::MatrixXd& C_E,
+                                                            const std::vector<double>& torque_limits);
+
+}  // namespace ermcsi

@@ -1,0 +1,47 @@
+// Run metrics (issue 4): model-following errors on the true angles, the θ1 sink of Figs. 6–8,
+// torques, effort, the adaptive-gain sizes and the wind-up slope of Fig. 9, solver statistics.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ermcsi {
+
+/// Per joint vectors have m entries. All integrals are over [0, duration].
+struct Metrics {
+  std::vector<double> iae;   ///< ∫|θ̄_i − θ_i| dt, rad s
+  std::vector<double> ise;   ///< ∫(θ̄_i − θ_i)² dt, rad² s
+  std::vector<double> itae;  ///< ∫ t |θ̄_i − θ_i| dt, rad s²
+  double max_sink_theta1 = 0.0;  ///< largest −θ_1 while r_1 = 0 (0 if θ_1 never < 0), rad
+  std::vector<double> peak_commanded_torque;  ///< max |u_i| before saturation, N m
+  std::vector<double> peak_applied_torque;    ///< max |sat(u_i)|, N m
+  std::vector<double> saturated_fraction;     ///< time with |u_i| >= u_Li / duration, [0, 1]
+  std::vector<double> control_effort;         ///< ∫ sat(u_i)² dt, N² m² s
+  std::vector<double> max_abs_error;          ///< max |θ̄_i − θ_i|, rad
+  bool has_gains = false;      ///< false for PID (the gain fields are then 0)
+  double kp_norm_final = 0.0;  ///< ‖K_P(T)‖_F
+  double kp_norm_max = 0.0;    ///< max_t ‖K_P(t)‖_F
+  double kf_norm_final = 0.0;  ///< ‖K_F(T)‖_F
+  double kf_norm_max = 0.0;    ///< max_t ‖K_F(t)‖_F
+  double kf_integrator_norm_final = 0.0;  ///< ‖strictly proper part of G_F{…}‖_F at T
+  double kf_integrator_norm_max = 0.0;
+  /// Least-squares slope of ‖K_F(t)‖_F over the last third of the run (wind-up, Fig. 9), 1/s units
+  /// of the gain per second.
+  double kf_norm_slope_last_third = 0.0;
+};
+
+struct SolverStats {
+  long steps = 0;
+  long rhs_evaluations = 0;
+  long jacobian_evaluations = 0;
+  long linear_setups = 0;
+  long error_test_failures = 0;
+  long nonlinear_failures = 0;
+  long restarts = 0;
+  double wall_seconds = 0.0;
+};
+
+/// Least-squares slope of y over t (0 for fewer than two points).
+double least_squares_slope(const std::vector<double>& t, const std::vector<double>& y);
+
+}  // namespace ermcsi

@@ -1,0 +1,100 @@
+// The closed-loop simulator: plant (eq. (5), section IV-A), reference model (eq. (6)) and
+// controller integrated together with SUNDIALS CVODE (BDF, Newton, analytic Jacobian), restarted
+// at every reference discontinuity, noise breakpoint and controller sample instant.
+//
+// Thread-safe and deterministic: every call builds its own models and its own SUNDIALS context;
+// no globals. Callers (the tuner) may run many simulate() calls concurrently.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "ermcsi/core/status.h"
+#include "ermcsi/sim/controllers.h"
+#include "ermcsi/sim/metrics.h"
+#include "ermcsi/sim/scenario.h"
+
+namespace ermcsi {
+
+enum class JacobianMode {
+  kAnalytic,          ///< our closed-form ∂f/∂y (default)
+  kFiniteDifference,  ///< CVODE's difference quotients (slow; for cross-checking)
+};
+
+enum class LinearSolverKind {
+  kSchur,         ///< our Eigen solver with a Schur complement on the gain-filter block (default)
+  kEigenDense,    ///< our Eigen dense LU of the whole Newton matrix
+  kSundialsDense, ///< SUNDIALS' dense matrix and LU (stock CVODE)
+};
+
+struct SimulatorOptions {
+  /// Relative tolerance of CVODE, (0, 1e-2]. Default 1e-10: near 1e-9…3e-10 the θ error jumps
+  /// erratically (chattering), and looser tolerances are slower, not faster.
+  double rtol = 1e-10;
+  /// Absolute tolerances per state group. The control law reacts to x_PE = x̄ − x, which is
+  /// 1e-4…1e-3 while tracking and multiplied by β ~ 1e9, so θ, θ̇ and x_FE need absolute
+  /// tolerances far below their own size: with 1e-10/1e-8 the θ error at rtol 1e-10 is 2e-4 rad,
+  /// with these defaults ~1e-7 rad (measured against rtol 1e-13 on paper-normal, type 2).
+  double atol_angle = 1e-13;      ///< absolute tolerance of θ and θ̄, rad, (0, inf)
+  double atol_velocity = 1e-11;   ///< of θ̇ and dθ̄/dt, rad/s, (0, inf)
+  double atol_error_state = 1e-14;  ///< of x_FE / x_I / PID integral, rad s, (0, inf)
+  double atol_gain = 1e-2;        ///< of the adaptive-gain filter states (gain units), (0, inf)
+  JacobianMode jacobian = JacobianMode::kAnalytic;
+  LinearSolverKind linear_solver = LinearSolverKind::kSchur;
+  /// Controller sample rate, Hz; 0 = continuous-time controller. Sampled-data mode holds the
+  /// measurement and u between samples (zero-order hold); rate · duration must be an integer.
+  double sample_rate = 0.0;
+  /// Wall-time limit per run, s; 0 = none. Reaching it ends the run with ErrorCode::kTimeLimit.
+  double max_wall_seconds = 0.0;
+  /// Divergence: |θ_i| or |θ̇_i| above these ends the run with kNumericalFailure and the time t.
+  double divergence_angle = 1e3;      ///< rad, (0, inf)
+  double divergence_velocity = 1e5;   ///< rad/s, (0, inf)
+  long max_steps = 50000000;          ///< internal steps per run, [1, inf)
+  /// Keep the 1 ms trajectory (SimulationResult::trajectory). The tuner turns it off.
+  bool record_trajectory = true;
+  double output_interval = 1e-3;      ///< trajectory / convergence grid, s, (0, duration]
+  /// Model-following residuals θ̄_i − θ_i at t = k·residual_interval, k = 1..K (for least
+  /// squares in the tuner); 0 = none.
+  double residual_interval = 0.0;
+  /// Rerun at rtol and all atol divided by convergence_factor and report the largest θ difference
+  /// on the output grid (SimulationResult::convergence_error).
+  bool check_convergence = false;
+  double convergence_factor = 100.0;  ///< (1, 1e6]
+
+  Status Validate() const;
+};
+
+/// The sampled time series (only when SimulatorOptions::record_trajectory).
+struct Trajectory {
+  std::vector<double> t;                       ///< s, output grid
+  std::vector<Eigen::VectorXd> r, theta_bar, theta, dtheta, u_cmd, u;  ///< per sample, m
+  std::vector<Eigen::VectorXd> kf;  ///< K_F-like gain entries, row-major (KF_i_j), per sample
+  std::vector<Eigen::VectorXd> kp;  ///< K_P-like gain entries, row-major, per sample
+  int kf_rows = 0, kf_cols = 0, kp_rows = 0, kp_cols = 0;
+};
+
+struct SimulationResult {
+  std::string scenario, controller;
+  Metrics metrics;
+  SolverStats solver;
+  Trajectory trajectory;
+  /// θ̄ − θ at the residual grid, joint-major: residuals[i * K + k] (K = samples per joint).
+  std::vector<double> residuals;
+  double final_time = 0.0;
+  /// Largest |θ − θ_tight| over the output grid when check_convergence, rad; negative otherwise.
+  double convergence_error = -1.0;
+  SolverStats convergence_solver;  ///< the tighter run's statistics
+
+  std::string BriefReport() const;
+  std::string FullReport() const;
+};
+
+/// Validates all input, builds the design (synthesize(DesignOptions::paper(dof, t_s, ζ, d))), the
+/// arm, reference, noise and controller, and integrates the closed loop over [0, duration].
+/// Errors: kInvalidInput (bad field), kNumericalFailure ("diverged at t = …"), kTimeLimit
+/// ("too slow: … at t = …").
+Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSpec& controller,
+                                    const SimulatorOptions& options);
+
+}  // namespace ermcsi

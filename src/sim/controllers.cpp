@@ -1,0 +1,400 @@
+#include "ermcsi/sim/controllers.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "ermcsi/core/checks.h"
+
+namespace ermcsi {
+
+Expected<ControllerKind> parse_controller_kind(const std::string& text, const std::string& field) {
+  if (text == "type1" || text == "1") return ControllerKind::kType1;
+  if (text == "type2" || text == "2") return ControllerKind::kType2;
+  if (text == "generalized") return ControllerKind::kGeneralized;
+  if (text == "ermcsi") return ControllerKind::kErMcsi;
+  if (text == "mcs") return ControllerKind::kMcs;
+  if (text == "pid") return ControllerKind::kPid;
+  return invalid_input(fmt::format(
+      "{}: unknown controller '{}' (allowed: type1, type2, generalized, ermcsi, mcs, pid)", field,
+      text));
+}
+
+std::string to_string(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kType1: return "type1";
+    case ControllerKind::kType2: return "type2";
+    case ControllerKind::kGeneralized: return "generalized";
+    case ControllerKind::kErMcsi: return "ermcsi";
+    case ControllerKind::kMcs: return "mcs";
+    case ControllerKind::kPid: return "pid";
+  }
+  return "?";
+}
+
+ControllerSpec ControllerSpec::paper(ControllerKind kind) {
+  ControllerSpec s;
+  s.kind = kind;
+  return s;
+}
+
+Status ControllerSpec::Validate(int dof) const {
+  if (kind == ControllerKind::kPid) {
+    const auto check = [dof](const char* name, const std::vector<double>& g) -> Status {
+      if (static_cast<int>(g.size()) != dof)
+        return invalid_input(fmt::format("{}: has {} values, expected {} (one per joint)", name,
+                                         g.size(), dof));
+      for (size_t i = 0; i < g.size(); ++i)
+        ERMCSI_RETURN_IF_ERROR(
+            require_in_range(fmt::format("{}[{}]", name, i + 1), g[i], 0.0, 1e300));
+      return Status::Ok();
+    };
+    ERMCSI_RETURN_IF_ERROR(check("kp", kp));
+    ERMCSI_RETURN_IF_ERROR(check("ki", ki));
+    ERMCSI_RETURN_IF_ERROR(check("kd", kd));
+    return Status::Ok();
+  }
+  ERMCSI_RETURN_IF_ERROR(require_greater("d", d, 0.5));
+  ERMCSI_RETURN_IF_ERROR(filters.Validate());
+  if (kind == ControllerKind::kGeneralized) {
+    if (!g_p) return invalid_input("g_p: the generalized controller needs a G_P transfer function");
+    if (!g_f) return invalid_input("g_f: the generalized controller needs a G_F transfer function");
+  }
+  return Status::Ok();
+}
+
+namespace {
+
+constexpr int kMaxDim = 64;
+using VecS = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDim, 1>;
+
+enum class Source { kXpe, kXi, kXmeas, kR };
+
+// One adaptive gain K = G{y_E sᵀ}: each of the m x dim(s) entries runs the filter G in its own
+// state block; the realisation is rescaled so that the states are in gain units (C has unit
+// largest entry), which makes one absolute tolerance meaningful for every filter.
+struct GainBlock {
+  std::string name;
+  Source source = Source::kXpe;
+  int sdim = 0;         // dim(s)
+  int k = 0;            // filter order
+  int offset = 0;       // into the controller state
+  Eigen::MatrixXd A;    // k x k
+  Eigen::VectorXd B;    // k
+  Eigen::RowVectorXd C; // k
+  double D = 0.0;
+};
+
+GainBlock make_block(std::string name, Source source, int sdim, const TransferFunction& g) {
+  GainBlock b;
+  b.name = std::move(name);
+  b.source = source;
+  b.sdim = sdim;
+  const SisoStateSpace ss = realize(g);
+  b.k = static_cast<int>(ss.A.rows());
+  b.A = ss.A;
+  b.B = ss.B;
+  b.C = ss.C;
+  b.D = ss.D;
+  const double c = b.k > 0 ? b.C.cwiseAbs().maxCoeff() : 0.0;
+  if (c > 0.0) {
+    b.B *= c;
+    b.C /= c;
+  }
+  return b;
+}
+
+// Generalized Er-MCSI (eqs. (7)–(9), (13), (18), (19)), standard Er-MCSI (eq. (4)) and MCS
+// (eqs. (1)–(2)) share one structure: u = Σ_b K_b s_b with K_b = G_b{y_E s_bᵀ}, y_E = C_E x_PE,
+// and a linear error state ξ (x_FE of eq. (8) or x_I of eq. (4)).
+class GainController final : public Controller {
+ public:
+  enum class Xi { kNone, kFiltered, kIntegral };
+
+  GainController(std::string name, const Eigen::MatrixXd& C_E, Xi xi, double eps0,
+                 std::vector<GainBlock> blocks)
+      : name_(std::move(name)), CE_(C_E), xi_(xi), eps0_(eps0), blocks_(std::move(blocks)) {
+    m_ = static_cast<int>(C_E.rows());
+    mn_ = static_cast<int>(C_E.cols());
+    nxi_ = xi_ == Xi::kFiltered ? mn_ : xi_ == Xi::kIntegral ? m_ : 0;
+    int off = nxi_;
+    for (GainBlock& b : blocks_) {
+      b.offset = off;
+      off += m_ * b.sdim * b.k;
+    }
+    nc_ = off;
+  }
+
+  std::string name() const override { return name_; }
+  int dof() const override { return m_; }
+  int num_states() const override { return nc_; }
+
+  std::vector<StateBlock> state_blocks() const override {
+    std::vector<StateBlock> out;
+    if (nxi_ > 0) out.push_back({xi_ == Xi::kFiltered ? "x_FE" : "x_I", 0, nxi_, false, 0});
+    for (const GainBlock& b : blocks_)
+      if (b.k > 0) out.push_back({b.name + " filter", b.offset, m_ * b.sdim * b.k, true, b.k});
+    return out;
+  }
+
+  void evaluate(const ControllerSignals& s, const double* c, double* u,
+                double* c_dot) const override {
+    VecS xpe(mn_), y(m_);
+    for (int k = 0; k < mn_; ++k) xpe(k) = s.x_bar[k] - s.x_meas[k];
+    y.noalias() = CE_ * xpe;
+    for (int i = 0; i < m_; ++i) u[i] = 0.0;
+    for (const GainBlock& b : blocks_) {
+      const double* sv = source(b.source, s, c, xpe.data());
+      for (int i = 0; i < m_; ++i)
+        for (int j = 0; j < b.sdim; ++j) {
+          const int idx = b.offset + (i * b.sdim + j) * b.k;
+          const double S = y(i) * sv[j];
+          double K = b.D * S;
+          for (int l = 0; l < b.k; ++l) K += b.C(l) * c[idx + l];
+          u[i] += K * sv[j];
+          if (c_dot) {
+            for (int l = 0; l < b.k; ++l) {
+              double d = b.B(l) * S;
+              for (int q = 0; q < b.k; ++q) d += b.A(l, q) * c[idx + q];
+              c_dot[idx + l] = d;
+            }
+          }
+        }
+    }
+    if (c_dot) {
+      if (xi_ == Xi::kFiltered)
+        for (int k = 0; k < mn_; ++k) c_dot[k] = -eps0_ * c[k] + xpe(k);
+      else if (xi_ == Xi::kIntegral)
+        for (int i = 0; i < m_; ++i) c_dot[i] = xpe(2 * i);  // x_I = C ∫x_PE, c = [1 0]ᵀ
+    }
+  }
+
+  void jacobian(const ControllerSignals& s, const double* c,
+                ControllerJacobian* jac) const override {
+    // Derivatives are taken w.r.t. v = [x_PE, ξ, x_meas] and then mapped to (x_meas, x̄, c).
+    const int nv = 2 * mn_ + nxi_;
+    Eigen::VectorXd xpe(mn_);
+    for (int k = 0; k < mn_; ++k) xpe(k) = s.x_bar[k] - s.x_meas[k];
+    const Eigen::VectorXd y = CE_ * xpe;
+    Eigen::MatrixXd dy = Eigen::MatrixXd::Zero(m_, nv);  // ∂y/∂v
+    dy.leftCols(mn_) = CE_;
+    Eigen::MatrixXd du = Eigen::MatrixXd::Zero(m_, nv);
+    Eigen::MatrixXd dcv = Eigen::MatrixXd::Zero(nc_, nv);  // ∂ċ/∂v
+    Eigen::MatrixXd duc = Eigen::MatrixXd::Zero(m_, nc_);
+    Eigen::MatrixXd dcc = Eigen::MatrixXd::Zero(nc_, nc_);
+    for (const GainBlock& b : blocks_) {
+      const double* sv = source(b.source, s, c, xpe.data());
+      const int col = source_column(b.source);  // first column of s in v, or -1 for r
+      double s2 = 0.0;
+      for (int j = 0; j < b.sdim; ++j) s2 += sv[j] * sv[j];
+      for (int i = 0; i < m_; ++i) {
+        // ∂u_i/∂v = Σ_j (K_ij + D y_i s_j) ∂s_j/∂v + D |s|² ∂y_i/∂v
+        du.row(i) += b.D * s2 * dy.row(i);
+        for (int j = 0; j < b.sdim; ++j) {
+          const int idx = b.offset + (i * b.sdim + j) * b.k;
+          double K = b.D * y(i) * sv[j];
+          for (int l = 0; l < b.k; ++l) K += b.C(l) * c[idx + l];
+          if (col >= 0) du(i, col + j) += K + b.D * y(i) * sv[j];
+          for (int l = 0; l < b.k; ++l) {
+            duc(i, idx + l) = b.C(l) * sv[j];
+            // ∂ż/∂v = B (s_j ∂y_i/∂v + y_i ∂s_j/∂v), ∂ż/∂z = A
+            dcv.row(idx + l) += b.B(l) * sv[j] * dy.row(i);
+            if (col >= 0) dcv(idx + l, col + j) += b.B(l) * y(i);
+            for (int q = 0; q < b.k; ++q) dcc(idx + l, idx + q) = b.A(l, q);
+          }
+        }
+      }
+    }
+    if (xi_ == Xi::kFiltered) {
+      for (int k = 0; k < mn_; ++k) {
+        dcv(k, k) = 1.0;
+        dcc(k, k) = -eps0_;
+      }
+    } else if (xi_ == Xi::kIntegral) {
+      for (int i = 0; i < m_; ++i) dcv(i, 2 * i) = 1.0;
+    }
+    // ∂/∂ξ columns of v are controller-state columns 0..nξ.
+    duc.leftCols(nxi_) += du.middleCols(mn_, nxi_);
+    dcc.leftCols(nxi_) += dcv.middleCols(mn_, nxi_);
+    jac->du_dxbar = du.leftCols(mn_);
+    jac->du_dxmeas = -du.leftCols(mn_) + du.rightCols(mn_);
+    jac->du_dc = duc;
+    jac->dc_dxbar = dcv.leftCols(mn_);
+    jac->dc_dxmeas = -dcv.leftCols(mn_) + dcv.rightCols(mn_);
+    jac->dc_dc = dcc;
+  }
+
+  std::vector<GainMatrix> gains(const ControllerSignals& s, const double* c) const override {
+    VecS xpe(mn_), y(m_);
+    for (int k = 0; k < mn_; ++k) xpe(k) = s.x_bar[k] - s.x_meas[k];
+    y.noalias() = CE_ * xpe;
+    std::vector<GainMatrix> out;
+    for (const GainBlock& b : blocks_) {
+      const double* sv = source(b.source, s, c, xpe.data());
+      GainMatrix g;
+      g.name = b.name;
+      g.full = Eigen::MatrixXd::Zero(m_, b.sdim);
+      g.dynamic = Eigen::MatrixXd::Zero(m_, b.sdim);
+      for (int i = 0; i < m_; ++i)
+        for (int j = 0; j < b.sdim; ++j) {
+          const int idx = b.offset + (i * b.sdim + j) * b.k;
+          double K = 0.0;
+          for (int l = 0; l < b.k; ++l) K += b.C(l) * c[idx + l];
+          g.dynamic(i, j) = K;
+          g.full(i, j) = K + b.D * y(i) * sv[j];
+        }
+      out.push_back(std::move(g));
+    }
+    return out;
+  }
+
+ private:
+  const double* source(Source src, const ControllerSignals& s, const double* c,
+                       const double* xpe) const {
+    switch (src) {
+      case Source::kXpe: return xpe;
+      case Source::kXi: return c;
+      case Source::kXmeas: return s.x_meas;
+      case Source::kR: return s.r;
+    }
+    return xpe;
+  }
+  int source_column(Source src) const {
+    switch (src) {
+      case Source::kXpe: return 0;
+      case Source::kXi: return mn_;
+      case Source::kXmeas: return mn_ + nxi_;
+      case Source::kR: return -1;
+    }
+    return -1;
+  }
+
+  std::string name_;
+  Eigen::MatrixXd CE_;
+  Xi xi_;
+  double eps0_;
+  std::vector<GainBlock> blocks_;
+  int m_ = 0, mn_ = 0, nxi_ = 0, nc_ = 0;
+};
+
+// Per-joint PID on e = θ̄ − θ: u = k_p e + k_i ∫e + k_d ė, ė from the reference model velocity
+// and the measured velocity.
+class PidController final : public Controller {
+ public:
+  PidController(const ControllerSpec& spec, std::vector<double> limits)
+      : kp_(spec.kp), ki_(spec.ki), kd_(spec.kd), anti_windup_(spec.anti_windup),
+        limits_(std::move(limits)), m_(static_cast<int>(spec.kp.size())) {}
+
+  std::string name() const override { return "pid"; }
+  int dof() const override { return m_; }
+  int num_states() const override { return m_; }
+  std::vector<StateBlock> state_blocks() const override {
+    return {{"PID integral", 0, m_, false, 0}};
+  }
+
+  void evaluate(const ControllerSignals& s, const double* c, double* u,
+                double* c_dot) const override {
+    for (int i = 0; i < m_; ++i) {
+      const size_t I = static_cast<size_t>(i);
+      const double e = s.x_bar[2 * i] - s.x_meas[2 * i];
+      const double ed = s.x_bar[2 * i + 1] - s.x_meas[2 * i + 1];
+      u[i] = kp_[I] * e + ki_[I] * c[i] + kd_[I] * ed;
+      if (c_dot) c_dot[i] = frozen(i, u[i], e) ? 0.0 : e;
+    }
+  }
+
+  void jacobian(const ControllerSignals& s, const double* c,
+                ControllerJacobian* jac) const override {
+    const int mn = 2 * m_;
+    jac->du_dxbar = Eigen::MatrixXd::Zero(m_, mn);
+    jac->du_dc = Eigen::MatrixXd::Zero(m_, m_);
+    jac->dc_dxbar = Eigen::MatrixXd::Zero(m_, mn);
+    jac->dc_dc = Eigen::MatrixXd::Zero(m_, m_);
+    for (int i = 0; i < m_; ++i) {
+      const size_t I = static_cast<size_t>(i);
+      jac->du_dxbar(i, 2 * i) = kp_[I];
+      jac->du_dxbar(i, 2 * i + 1) = kd_[I];
+      jac->du_dc(i, i) = ki_[I];
+      const double e = s.x_bar[2 * i] - s.x_meas[2 * i];
+      const double ed = s.x_bar[2 * i + 1] - s.x_meas[2 * i + 1];
+      const double u = kp_[I] * e + ki_[I] * c[i] + kd_[I] * ed;
+      if (!frozen(i, u, e)) jac->dc_dxbar(i, 2 * i) = 1.0;
+    }
+    jac->du_dxmeas = -jac->du_dxbar;
+    jac->dc_dxmeas = -jac->dc_dxbar;
+  }
+
+  std::vector<GainMatrix> gains(const ControllerSignals&, const double*) const override {
+    return {};
+  }
+
+ private:
+  bool frozen(int i, double u, double e) const {
+    return anti_windup_ && std::abs(u) >= limits_[static_cast<size_t>(i)] && u * e > 0.0;
+  }
+
+  std::vector<double> kp_, ki_, kd_;
+  bool anti_windup_;
+  std::vector<double> limits_;
+  int m_;
+};
+
+}  // namespace
+
+Expected<std::shared_ptr<const Controller>> make_controller(
+    const ControllerSpec& spec, const Eigen::MatrixXd& C_E,
+    const std::vector<double>& torque_limits) {
+  const int m = static_cast<int>(C_E.rows());
+  const int mn = static_cast<int>(C_E.cols());
+  ERMCSI_RETURN_IF_ERROR(spec.Validate(m));
+  if (static_cast<int>(torque_limits.size()) != m || mn != 2 * m)
+    return invalid_input(fmt::format(
+        "controller: C_E is {}x{} and there are {} torque limits; expected m x 2m and m limits",
+        m, mn, torque_limits.size()));
+  if (mn > kMaxDim)
+    return invalid_input(fmt::format("controller: {} joints is more than the {} supported", m,
+                                     kMaxDim / 2));
+  using Ptr = std::shared_ptr<const Controller>;
+  switch (spec.kind) {
+    case ControllerKind::kPid: return Ptr(std::make_shared<PidController>(spec, torque_limits));
+    case ControllerKind::kType1:
+    case ControllerKind::kType2:
+    case ControllerKind::kGeneralized: {
+      TransferFunction gp, gf;
+      if (spec.kind == ControllerKind::kGeneralized) {
+        gp = *spec.g_p;
+        gf = *spec.g_f;
+      } else {
+        auto pair = paper_filter_pair(
+            spec.kind == ControllerKind::kType1 ? FilterType::kType1 : FilterType::kType2,
+            spec.filters);
+        if (!pair) return pair.error();
+        gp = pair->G_P;
+        gf = pair->G_F;
+      }
+      std::vector<GainBlock> blocks = {make_block("K_P", Source::kXpe, mn, gp),
+                                       make_block("K_F", Source::kXi, mn, gf)};
+      return Ptr(std::make_shared<GainController>(to_string(spec.kind), C_E,
+                                                  GainController::Xi::kFiltered,
+                                                  spec.filters.eps0, std::move(blocks)));
+    }
+    case ControllerKind::kErMcsi:
+    case ControllerKind::kMcs: {
+      auto pair = paper_filter_pair(FilterType::kPi, spec.filters);
+      if (!pair) return pair.error();
+      if (spec.kind == ControllerKind::kErMcsi) {
+        std::vector<GainBlock> blocks = {make_block("K_E", Source::kXpe, mn, pair->G_P),
+                                         make_block("K_I", Source::kXi, m, pair->G_F)};
+        return Ptr(std::make_shared<GainController>(
+            "ermcsi", C_E, GainController::Xi::kIntegral, 0.0, std::move(blocks)));
+      }
+      std::vector<GainBlock> blocks = {make_block("K", Source::kXmeas, mn, pair->G_P),
+                                       make_block("K_r", Source::kR, m, pair->G_F)};
+      return Ptr(std::make_shared<GainController>("mcs", C_E, GainController::Xi::kNone, 0.0,
+                                                  std::move(blocks)));
+    }
+  }
+  return invalid_input("controller: unknown kind");
+}
+
+}  // namespace ermcsi

@@ -1,0 +1,28 @@
+// Internal: a SUNMatrix over an Eigen dense matrix and a SUNLinearSolver for CVODE's Newton
+// matrix M = I − γJ, either a plain Eigen LU or a Schur complement on the adaptive-gain filter
+// block. The filter states z enter only through u (m rows) and their own dynamics ∂ż/∂z are
+// block diagonal with tiny blocks (the filter order), so
+//   M = [M11 M12; M21 M22],  S = M11 − M12 M22⁻¹ M21  (core_size x core_size)
+// replaces a 36 x 36 LU by a 12 x 12 one plus block-diagonal work.
+#pragma once
+
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nvector.h>
+
+#include <vector>
+
+namespace ermcsi {
+
+/// A SUNMatrix (SUNMATRIX_CUSTOM) holding an n x n column-major Eigen matrix.
+SUNMatrix make_eigen_matrix(int n, SUNContext ctx);
+/// Column-major data of a matrix made by make_eigen_matrix.
+double* eigen_matrix_data(SUNMatrix A);
+
+/// split = n: plain LU. split < n: Schur complement; `blocks` are the sizes of the diagonal
+/// blocks of M22 in order (summing to n − split).
+SUNLinearSolver make_eigen_linear_solver(int n, int split, std::vector<int> blocks,
+                                         SUNContext ctx);
+
+}  // namespace ermcsi

@@ -1,0 +1,124 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "ermcsi/sim/simulator.h"
+
+using namespace ermcsi;
+
+namespace {
+
+Scenario short_scenario(const std::string& name, double duration) {
+  auto s = builtin_scenario(name);
+  REQUIRE(s.ok());
+  Scenario sc = *s;
+  sc.duration = duration;
+  return sc;
+}
+
+double max_theta_diff(const SimulationResult& a, const SimulationResult& b) {
+  double e = 0.0;
+  REQUIRE(a.trajectory.t.size() == b.trajectory.t.size());
+  for (size_t k = 0; k < a.trajectory.t.size(); ++k)
+    e = std::max(e, (a.trajectory.theta[k] - b.trajectory.theta[k]).cwiseAbs().maxCoeff());
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("controller off: reference model follows the closed form and the free arm conserves "
+          "energy", "[sim][simulator]") {
+  // A PID with zero gains applies no torque: the arm swings under gravity alone (no friction),
+  // while the reference model runs on its own.
+  Scenario sc = short_scenario("paper-normal", 1.5);
+  ControllerSpec pid = ControllerSpec::paper(ControllerKind::kPid);
+  pid.kp = pid.ki = pid.kd = {0.0, 0.0};
+  SimulatorOptions opt;
+  auto r = simulate(sc, pid, opt);
+  REQUIRE(r.ok());
+  const Trajectory& tr = r->trajectory;
+  REQUIRE(tr.t.size() == 1501);
+  // ζ = 1: θ̄ step response 1 − (1 + ω t) e^{−ω t}, ω = 4/0.3; joint 1 steps up at 0 and down
+  // at 1, joint 2 steps up at 0.5. Tolerance 1e-7 rad: rtol 1e-10 with restarts at the edges.
+  const double w = 4.0 / 0.3;
+  const auto step = [w](double t) { return t <= 0 ? 0.0 : 1.0 - (1.0 + w * t) * std::exp(-w * t); };
+  auto arm = PlanarArm::create(sc.arm);
+  const double e0 = arm->potential_energy(Eigen::VectorXd::Zero(2));
+  double worst_ref = 0.0, worst_energy = 0.0;
+  for (size_t k = 0; k < tr.t.size(); ++k) {
+    const double t = tr.t[k];
+    worst_ref = std::max(worst_ref, std::abs(tr.theta_bar[k](0) - (step(t) - step(t - 1.0))));
+    worst_ref = std::max(worst_ref, std::abs(tr.theta_bar[k](1) - step(t - 0.5)));
+    const double e = arm->kinetic_energy(tr.theta[k], tr.dtheta[k]) +
+                     arm->potential_energy(tr.theta[k]);
+    worst_energy = std::max(worst_energy, std::abs(e - e0));
+  }
+  CHECK(worst_ref < 1e-7);
+  // The arm falls ~8 J worth of potential energy; total energy stays within 1e-6 J.
+  CHECK(worst_energy < 1e-6);
+  CHECK(r->metrics.peak_applied_torque[0] == 0.0);
+}
+
+TEST_CASE("default tolerances converge: type 2 on paper-normal within 1e-6 rad of a 100x tighter "
+          "run", "[sim][simulator]") {
+  Scenario sc = short_scenario("paper-normal", 1.2);
+  SimulatorOptions opt;
+  opt.check_convergence = true;
+  auto r = simulate(sc, ControllerSpec::paper(ControllerKind::kType2), opt);
+  REQUIRE(r.ok());
+  INFO(r->FullReport());
+  CHECK(r->convergence_error >= 0.0);
+  CHECK(r->convergence_error < 1e-6);
+  // And it really tracks joint 2 closely (joint 1 saturates at 30 N m in the first swing).
+  CHECK(r->metrics.iae[1] < 0.01);
+}
+
+TEST_CASE("linear solvers and Jacobians agree", "[sim][simulator]") {
+  Scenario sc = short_scenario("paper-normal", 0.6);
+  SimulatorOptions opt;
+  const ControllerSpec spec = ControllerSpec::paper(ControllerKind::kType1);
+  auto schur = simulate(sc, spec, opt);
+  opt.linear_solver = LinearSolverKind::kEigenDense;
+  auto dense = simulate(sc, spec, opt);
+  opt.linear_solver = LinearSolverKind::kSundialsDense;
+  auto stock = simulate(sc, spec, opt);
+  opt.jacobian = JacobianMode::kFiniteDifference;
+  auto fd = simulate(sc, spec, opt);
+  for (const auto* r : {&schur, &dense, &stock, &fd}) {
+    INFO((r->ok() ? std::string("ok") : r->message()));
+    REQUIRE(r->ok());
+  }
+  // Different linear algebra changes rounding and hence step sequences; all must agree to the
+  // accuracy of the default tolerances (1e-6 rad).
+  CHECK(max_theta_diff(*schur, *dense) < 1e-6);
+  CHECK(max_theta_diff(*schur, *stock) < 1e-6);
+  CHECK(max_theta_diff(*schur, *fd) < 1e-6);
+}
+
+TEST_CASE("explore", "[.explore]") {
+  const char* kind = std::getenv("K") ? std::getenv("K") : "type2";
+  const double T = std::getenv("T") ? std::atof(std::getenv("T")) : 1.2;
+  const int solver = std::getenv("LS") ? std::atoi(std::getenv("LS")) : 0;
+  Scenario sc = short_scenario(std::getenv("SC") ? std::getenv("SC") : "paper-normal", T);
+  auto k = parse_controller_kind(kind, "k");
+  std::vector<SimulationResult> runs;
+  for (double rtol : {1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13}) {
+    SimulatorOptions opt;
+    opt.linear_solver = static_cast<LinearSolverKind>(solver);
+    if (std::getenv("FD")) opt.jacobian = JacobianMode::kFiniteDifference;
+    const double f = rtol / 1e-10;
+    opt.rtol = rtol;
+    opt.atol_angle *= f; opt.atol_velocity *= f; opt.atol_error_state *= f; opt.atol_gain *= f;
+    if (std::getenv("AA")) opt.atol_angle = std::atof(std::getenv("AA")) * f;
+    if (std::getenv("AE")) opt.atol_error_state = std::atof(std::getenv("AE")) * f;
+    if (std::getenv("AG")) opt.atol_gain = std::atof(std::getenv("AG")) * f;
+    if (std::getenv("AV")) opt.atol_velocity = std::atof(std::getenv("AV")) * f;
+    auto r = simulate(sc, ControllerSpec::paper(*k), opt);
+    if (!r.ok()) { WARN(rtol << ": " << r.message()); continue; }
+    runs.push_back(*r);
+    WARN("rtol " << rtol << ": steps " << r->solver.steps << " rhs " << r->solver.rhs_evaluations << " jac " << r->solver.jacobian_evaluations << " setups " << r->solver.linear_setups << " wall " << r->solver.wall_seconds << " iae1 " << r->metrics.iae[0]);
+  }
+  for (size_t i = 0; i + 1 < runs.size(); ++i)
+    WARN("diff vs finest: run " << i << ": " << max_theta_diff(runs[i], runs.back()));
+}
