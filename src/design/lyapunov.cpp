@@ -48,32 +48,37 @@ Expected<Eigen::MatrixXd> solve_schur(const SchurFactors& f, const Eigen::Matrix
   const int n = static_cast<int>(T.rows());
   Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n, n);
   const double scale = std::max(T.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+  // Fixed-size scratch (blocks are at most 2x2, systems at most 4x4): no heap traffic in the
+  // O(blocks²) loop.
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
+  using Kron = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+  using KronVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
   for (std::size_t bk = 0; bk < f.start.size(); ++bk) {
     const int k0 = f.start[bk], p = f.size[bk];
-    const Eigen::MatrixXd Tkk = T.block(k0, k0, p, p);
+    const Small Tkk = T.block(k0, k0, p, p);
     for (std::size_t bl = 0; bl < f.start.size(); ++bl) {
       const int l0 = f.start[bl], q = f.size[bl];
-      const Eigen::MatrixXd Tll = T.block(l0, l0, q, q);
-      Eigen::MatrixXd R = Y.block(k0, l0, p, q);
+      const Small Tll = T.block(l0, l0, q, q);
+      Small R = Y.block(k0, l0, p, q);
       if (k0 > 0) R.noalias() -= T.block(0, k0, k0, p).transpose() * Z.block(0, l0, k0, q);
       if (l0 > 0) R.noalias() -= Z.block(k0, 0, p, l0) * T.block(0, l0, l0, q);
       // Tkkᵀ W + W Tll = R as a (pq) x (pq) Kronecker system: vec(TkkᵀW) = (I_q ⊗ Tkkᵀ) vec W,
       // vec(W Tll) = (Tllᵀ ⊗ I_p) vec W.
       const int pq = p * q;
-      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(pq, pq);
+      Kron K = Kron::Zero(pq, pq);
       for (int c = 0; c < q; ++c) K.block(c * p, c * p, p, p) += Tkk.transpose();
       for (int r = 0; r < q; ++r)
         for (int c = 0; c < q; ++c)
-          K.block(r * p, c * p, p, p) += Tll(c, r) * Eigen::MatrixXd::Identity(p, p);
-      Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+          for (int i = 0; i < p; ++i) K(r * p + i, c * p + i) += Tll(c, r);
+      const Eigen::FullPivLU<Kron> lu(K);
       const double min_pivot = lu.matrixLU().diagonal().cwiseAbs().minCoeff();
       if (!(min_pivot > 4.0 * kEps * scale))
         return numerical_failure(fmt::format(
             "Lyapunov solve: the operator AᵀX + XA is singular to working precision (an "
             "eigenvalue pair with λ_i + λ_j ≈ 0, pivot {:.3g} vs ‖T‖ {:.3g})",
             min_pivot, scale));
-      const Eigen::VectorXd w = lu.solve(Eigen::Map<const Eigen::VectorXd>(R.data(), pq));
-      Z.block(k0, l0, p, q) = Eigen::Map<const Eigen::MatrixXd>(w.data(), p, q);
+      const KronVec w = lu.solve(Eigen::Map<const KronVec>(R.data(), pq));
+      Z.block(k0, l0, p, q) = Eigen::Map<const Small>(w.data(), p, q);
     }
   }
   return Eigen::MatrixXd(f.U * Z * f.U.transpose());
