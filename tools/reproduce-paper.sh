@@ -20,4 +20,5 @@ run() {
 run ermcsi-design synthesize --report reports/paper/design.md
 run ermcsi-verify filter --type 1 --report reports/paper/filters-type1.md
 run ermcsi-verify filter --type 2 --band 0,50 --report reports/paper/filters.md
+run ermcsi-verify filter --type pi --report reports/paper/filters-pi.md
 exit $status

@@ -292,7 +292,10 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
     const auto& p = run.parameters;
     s += "## Parameters\n\n";
     s += markdown_table({"α", "β", "ε", "ε0", "γ", "τ"},
-                        {{sig(p.alpha), sig(p.beta), sig(p.eps), sig(p.eps0), sig(p.gamma), sig(p.tau)}});
+                        {{sig(p.alpha), sig(p.beta),
+                          *run.type == FilterType::kPi ? "0 (PI law)" : sig(p.eps), sig(p.eps0),
+                          *run.type == FilterType::kType2 ? sig(p.gamma) : "(unused)",
+                          *run.type == FilterType::kType2 ? sig(p.tau) : "(unused)"}});
     s += "\n";
   }
 

@@ -48,6 +48,37 @@ std::complex<double> horner(const Polynomial& p, std::complex<double> s) {
   return acc;
 }
 
+// p / 2^e with 2^e the leading power of two of max |p_i| (exact): products of the normalised
+// polynomials cannot overflow. Stores 2^e in *factor.
+Polynomial normalised(const Polynomial& p, double* factor) {
+  double m = 0.0;
+  for (double c : p.c) m = std::max(m, std::fabs(c));
+  *factor = m > 0 ? std::ldexp(1.0, std::ilogb(m)) : 1.0;
+  return scale(p, 1.0 / *factor);
+}
+
+// The exact method squares coefficients: refuse a spread that would underflow (and so turn a
+// small coefficient into an exact zero) instead of silently changing G.
+Status check_coefficient_range(const Polynomial& p, const std::string& what) {
+  double lo = kInf, hi = 0.0;
+  for (double c : p.c)
+    if (c != 0.0) {
+      lo = std::min(lo, std::fabs(c));
+      hi = std::max(hi, std::fabs(c));
+    }
+  if (hi > 0.0 && lo / hi < 1e-140)
+    return invalid_input(fmt::format(
+        "{}: nonzero coefficients span {} .. {}, a ratio beyond the allowed 1e140 (the exact method "
+        "squares them); rescale the frequency variable s",
+        what, format_number(lo), format_number(hi)));
+  return Status::Ok();
+}
+
+IndexResult scaled(IndexResult r, double factor) {
+  if (r.value != 0.0) r.value *= factor;
+  return r;
+}
+
 }  // namespace
 
 Status FilterCheckOptions::Validate() const {
@@ -60,7 +91,7 @@ Status FilterCheckOptions::Validate() const {
   ERMCSI_RETURN_IF_ERROR(require_int_in_range("grid_points", grid_points, 16, 1000000));
   ERMCSI_RETURN_IF_ERROR(require_in_range("grid_margin_decades", grid_margin_decades, 0.0, 12.0));
   ERMCSI_RETURN_IF_ERROR(require_in_range("zero_tolerance", zero_tolerance, 0.0, 1e-3, true));
-  ERMCSI_RETURN_IF_ERROR(require_in_range("axis_tolerance", axis_tolerance, 0.0, 1e-3, true));
+  ERMCSI_RETURN_IF_ERROR(require_in_range("axis_tolerance", axis_tolerance, 0.0, 1e-6, true));
   return Status::Ok();
 }
 
@@ -230,26 +261,32 @@ Expected<FilterVerdict> check_filter(const TransferFunction& g, const FilterChec
   v.poles = g.poles();
   v.stable = g.asymptotically_stable();
   const Polynomial n = from_descending(g.num), d = from_descending(g.den);
+  ERMCSI_RETURN_IF_ERROR(check_coefficient_range(n, g.name + " numerator"));
+  ERMCSI_RETURN_IF_ERROR(check_coefficient_range(d, g.name + " denominator"));
+  double kn = 1.0, kd = 1.0;
+  const Polynomial nn = normalised(n, &kn), dn = normalised(d, &kd);
 
   if (g.is_zero()) {
     v.output_index = {kInf, 0.0, false};
     v.input_index = {0.0, 0.0, true};
     v.notes.push_back("G ≡ 0: Re G = ρ|G|² = 0 holds for every ρ");
   } else {
-    const AxisRealPart out = real_part_on_axis(d, n, options);
-    const AxisRealPart in = real_part_on_axis(n, d, options);
+    // Re[1/G] = (kd/kn) Re[dn/nn] and Re G = (kn/kd) Re[nn/dn], with powers of two kn, kd.
+    const AxisRealPart out = real_part_on_axis(dn, nn, options);
+    const AxisRealPart in = real_part_on_axis(nn, dn, options);
+    const double out_factor = kd / kn, in_factor = kn / kd;
     for (const auto& s : out.notes) v.notes.push_back("Re[1/G]: " + s);
     for (const auto& s : in.notes) v.notes.push_back("Re G: " + s);
-    v.output_index = infimum_on_axis(out, 0.0, kInf, options);
-    v.input_index = infimum_on_axis(in, 0.0, kInf, options);
+    v.output_index = scaled(infimum_on_axis(out, 0.0, kInf, options), out_factor);
+    v.input_index = scaled(infimum_on_axis(in, 0.0, kInf, options), in_factor);
     v.negative_real_bands = negative_bands(in, options);
     if (options.band) {
       BandVerdict b;
       b.band = {options.band->first, options.band->second};
       const double xl = b.band.low * b.band.low;
       const double xh = std::isinf(b.band.high) ? kInf : b.band.high * b.band.high;
-      b.output_index = infimum_on_axis(out, xl, xh, options);
-      b.input_index = infimum_on_axis(in, xl, xh, options);
+      b.output_index = scaled(infimum_on_axis(out, xl, xh, options), out_factor);
+      b.input_index = scaled(infimum_on_axis(in, xl, xh, options), in_factor);
       b.osp = v.stable && b.output_index.value > 0.0 && !b.output_index.boundary;
       v.band = b;
     }
@@ -259,7 +296,8 @@ Expected<FilterVerdict> check_filter(const TransferFunction& g, const FilterChec
   if (!v.stable) {
     double worst = -kInf;
     for (const auto& p : v.poles) worst = std::max(worst, p.real());
-    v.reason = fmt::format("not asymptotically stable (a pole has real part {})", num(worst));
+    v.reason = fmt::format("not asymptotically stable (a pole has real part {}); ρ* = {} at {}",
+                           num(worst + 0.0), num(v.output_index.value), freq(v.output_index.frequency));
   } else if (v.output_index.value == -kInf) {
     v.reason = fmt::format("Re[1/G(jω)] is unbounded below (→ −∞ at {})",
                            freq(v.output_index.frequency));
@@ -298,14 +336,22 @@ Expected<FilterVerdict> check_filter(const TransferFunction& g, const FilterChec
   }
   const double widen = std::pow(10.0, std::max(options.grid_margin_decades, 1.0));
   GridCheck& grid = v.grid;
-  grid.points = options.grid_points;
   grid.omega_min = lo / widen;
   grid.omega_max = hi * widen;
   grid.output_index = {kInf, 0.0, false};
   grid.input_index = {kInf, 0.0, false};
-  for (int i = 0; i < grid.points; ++i) {
-    const double w = grid.omega_min *
-                     std::pow(grid.omega_max / grid.omega_min, static_cast<double>(i) / (grid.points - 1));
+  bool output_ok = true, input_ok = true;
+  // Log grid plus the pole/zero magnitudes and the exact minimisers themselves (where a
+  // resonance or an exactly-zero value sits), in increasing order.
+  std::vector<double> omegas;
+  for (int i = 0; i < options.grid_points; ++i)
+    omegas.push_back(grid.omega_min *
+                     std::pow(grid.omega_max / grid.omega_min, static_cast<double>(i) / (options.grid_points - 1)));
+  omegas.insert(omegas.end(), marks.begin(), marks.end());
+  std::sort(omegas.begin(), omegas.end());
+  omegas.erase(std::unique(omegas.begin(), omegas.end()), omegas.end());
+  grid.points = static_cast<int>(omegas.size());
+  for (double w : omegas) {
     const std::complex<double> s{0.0, w};
     const std::complex<double> nj = horner(n, s), dj = horner(d, s);
     const std::complex<double> gj = nj / dj, inv = dj / nj;
@@ -322,9 +368,28 @@ Expected<FilterVerdict> check_filter(const TransferFunction& g, const FilterChec
       if (!std::isfinite(value) || !std::isfinite(exact)) return false;
       return value < exact - 1e-9 * (std::fabs(value) + std::fabs(exact)) - 1e-10 * magnitude;
     };
-    if (!g.is_zero() && (below(inv.real(), v.output_index.value, std::abs(inv)) ||
-                         below(gj.real(), v.input_index.value, std::abs(gj))))
-      grid.consistent = false;
+    if (!g.is_zero() && below(inv.real(), v.output_index.value, std::abs(inv))) output_ok = false;
+    if (!g.is_zero() && below(gj.real(), v.input_index.value, std::abs(gj))) input_ok = false;
+  }
+  grid.consistent = output_ok && input_ok;
+  // A grid value below the exact infimum means double precision could not resolve the
+  // polynomials (e.g. s² + 1e-9 s + 1 squares to (1 − x)² + 1e-18 x, and 1e-18 is lost). The
+  // grid value is a true value of the function, so it replaces the index: never a wrong "OSP".
+  if (!output_ok) {
+    v.output_index = {grid.output_index.value, grid.output_index.frequency, grid.output_index.value == 0.0};
+    v.notes.push_back("the grid found Re[1/G] below the exact infimum: the exact method lost "
+                      "resolution (coefficients near a degenerate case); the grid value is used");
+  }
+  if (!input_ok) {
+    v.input_index = {grid.input_index.value, grid.input_index.frequency, grid.input_index.value == 0.0};
+    v.notes.push_back("the grid found Re G below the exact infimum: the exact method lost resolution "
+                      "(coefficients near a degenerate case); the grid value is used");
+  }
+  if (!output_ok) {
+    v.osp = v.stable && v.output_index.value > 0.0 && !v.output_index.boundary;
+    v.reason += fmt::format("; corrected by the grid: Re[1/G] = {} at {}", num(v.output_index.value),
+                            freq(v.output_index.frequency));
+    if (!v.osp) v.reason = "not OSP (grid-corrected): " + v.reason;
   }
   return v;
 }
@@ -338,10 +403,14 @@ Expected<SisoSprVerdict> check_siso_spr(const TransferFunction& g, const FilterC
     v.reason = "G ≡ 0 is not SPR";
     return v;
   }
-  AxisRealPart re = real_part_on_axis(from_descending(g.num), from_descending(g.den), options);
+  const Polynomial n = from_descending(g.num), d = from_descending(g.den);
+  ERMCSI_RETURN_IF_ERROR(check_coefficient_range(n, g.name + " numerator"));
+  ERMCSI_RETURN_IF_ERROR(check_coefficient_range(d, g.name + " denominator"));
+  double kn = 1.0, kd = 1.0;  // positive scale factors do not change the verdict's sign tests
+  AxisRealPart re = real_part_on_axis(normalised(n, &kn), normalised(d, &kd), options);
   v.negative_real_bands = negative_bands(re, options);
   if (v.relative_degree == 1) re.P = re.P * Polynomial{{1.0, 1.0}};
-  v.weighted_index = infimum_on_axis(re, 0.0, kInf, options);
+  v.weighted_index = scaled(infimum_on_axis(re, 0.0, kInf, options), kn / kd);
   const bool positive = v.weighted_index.value > 0.0 && !v.weighted_index.boundary;
   v.spr = v.stable && v.relative_degree <= 1 && positive;
   if (!v.stable)

@@ -5,7 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <complex>
 #include <limits>
+#include <random>
 
 #include "ermcsi/verify/paper_filters.h"
 #include "ermcsi/verify/passivity.h"
@@ -110,10 +112,10 @@ TEST_CASE("MATLAB getPassiveIndex example (s^3+s^2+5s+0.1)/(s^3+2s^2+3s+4)", "[v
   }
   CHECK(v.output_index.value == Approx(f(0.5 * (a + b))).epsilon(1e-10));
   CHECK(v.output_index.frequency == Approx(std::sqrt(0.5 * (a + b))).epsilon(1e-6));
-  // The grid (a different evaluation, from G(jω) directly) lies above the exact value and, with
-  // ~170 points per decade (1.4% steps in ω, an O(step²) error at a smooth minimum), within 1e-3.
-  CHECK(v.grid.output_index.value >= v.output_index.value);
-  CHECK(v.grid.output_index.value == Approx(v.output_index.value).epsilon(1e-3));
+  // The grid (a different evaluation, from G(jω) directly, which also samples the exact
+  // minimiser) is never below the exact value beyond rounding, and matches it there to 1e-12.
+  CHECK(v.grid.output_index.value >= v.output_index.value * (1 - 1e-12));
+  CHECK(v.grid.output_index.value == Approx(v.output_index.value).epsilon(1e-12));
 }
 
 TEST_CASE("s/(s^2+0.2s+1): zero at s = 0, rho* = 0.2 for every frequency", "[verify][passivity]") {
@@ -332,4 +334,79 @@ TEST_CASE("exact SISO SPR of the paper's joint triple {A_i, b0, C_E,i}", "[verif
   // 1/(s+1)² has relative degree 2: never SPR. (s+2)/(s+1): biproper, Re >= 1: SPR.
   CHECK_FALSE(check_siso_spr(*make_transfer_function({1}, {1, 2, 1}))->spr);
   CHECK(check_siso_spr(*make_transfer_function({1, 2}, {1, 1}))->spr);
+}
+
+TEST_CASE("lightly damped is not undamped; extreme scales are exact or refused", "[verify][passivity]") {
+  // (s² + 1)/(s² + 1e-9 s + 1): the poles are off the axis, so G is a smooth function:
+  // Re[N D̄] = (1 − x)² >= 0, 0 at ω = 1 (G(j) = 0): ν* = 0 exactly there; 1/G = 1 +
+  // 1e-9 s/(s² + 1) has Re = 1: ρ* = 1.
+  // The x-polynomial |D(jω)|² = (1 − x)² + 1e-18 x rounds to (1 − x)² in double, so the exact
+  // method alone would report ν* = 1; the grid (which hits ω = 1, a pole magnitude) exposes it
+  // and its value replaces the index, flagged as inconsistent.
+  auto g0 = make_transfer_function({1, 0, 1}, {1, 1e-9, 1});
+  REQUIRE(g0.ok());
+  const auto vr = check_filter(*g0);
+  REQUIRE(vr.ok());
+  const auto& v = *vr;
+  CHECK_FALSE(v.grid.consistent);
+  CHECK(v.osp);
+  CHECK(v.output_index.value == Approx(1.0).epsilon(1e-9));
+  CHECK(v.input_index.value == 0.0);
+  CHECK(v.input_index.frequency == Approx(1.0).epsilon(1e-6));
+  // 1e300/(s + 1): 1/G = (s + 1)/1e300, ρ* = 1e-300 exactly (power-of-two normalisation keeps
+  // the products finite); ν* = 0 at ∞.
+  const auto big = check({1e300}, {1, 1});
+  CHECK(big.osp);
+  CHECK(big.output_index.value == Approx(1e-300).epsilon(1e-12));
+  // 1/(s + 1e-300): squaring 1e-300 underflows, so the exact method refuses (no silent change).
+  auto g = make_transfer_function({1}, {1, 1e-300});
+  REQUIRE(g.ok());
+  auto refused = check_filter(*g);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().code == ErrorCode::kInvalidInput);
+  CHECK(refused.message().find("denominator") != std::string::npos);
+}
+
+TEST_CASE("random stable filters: exact infima are attained and below every grid value", "[verify][passivity]") {
+  // A second method for every case: (1) the dense grid never goes below the exact infimum
+  // (GridCheck::consistent), (2) at the reported finite worst frequency, Re[1/G(jω*)] evaluated
+  // directly from G in complex arithmetic equals ρ* (1e-7 relative + 1e-9 of |1/G| for rounding).
+  // Seeded (12345) so failures reproduce.
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(0.05, 5.0);
+  std::uniform_int_distribution<int> order(1, 4);
+  int finite_checked = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    // Stable denominator: product of (s + a) and (s² + b s + c) factors, a, b, c > 0.
+    std::vector<double> den{1.0};
+    auto mul = [](const std::vector<double>& a, const std::vector<double>& b) {
+      std::vector<double> r(a.size() + b.size() - 1, 0.0);
+      for (size_t i = 0; i < a.size(); ++i)
+        for (size_t j = 0; j < b.size(); ++j) r[i + j] += a[i] * b[j];
+      return r;
+    };
+    const int n = order(rng);
+    while (static_cast<int>(den.size()) - 1 < n) {
+      if (n - (static_cast<int>(den.size()) - 1) >= 2 && u(rng) > 2.5)
+        den = mul(den, {1.0, u(rng), u(rng)});
+      else
+        den = mul(den, {1.0, u(rng)});
+    }
+    std::uniform_int_distribution<int> mdeg(0, static_cast<int>(den.size()) - 1);
+    std::vector<double> num;
+    for (int i = 0, m = mdeg(rng); i <= m; ++i) num.push_back(u(rng) * (u(rng) > 1.0 ? 1.0 : -1.0));
+    auto g = make_transfer_function(num, den);
+    REQUIRE(g.ok());
+    auto v = check_filter(*g);
+    REQUIRE(v.ok());
+    INFO("trial " << trial);
+    CHECK(v->grid.consistent);
+    const double w = v->output_index.frequency;
+    if (std::isfinite(v->output_index.value) && std::isfinite(w)) {
+      const std::complex<double> inv = 1.0 / g->frequency_response(w);
+      CHECK(inv.real() == Approx(v->output_index.value).epsilon(1e-7).margin(1e-9 * std::abs(inv)));
+      ++finite_checked;
+    }
+  }
+  CHECK(finite_checked > 20);  // the sample must exercise finite critical points
 }

@@ -39,9 +39,11 @@ struct FilterCheckOptions {
   /// Relative resolution below which a value of Re[1/G] or Re G is exactly 0 (|P(x)| <=
   /// tol · Σ|p_i| x^i), (0, 1e-3]. Makes the boundary ρ* = 0 robust to rounding.
   double zero_tolerance = 1e-12;
-  /// A zero or pole z of G with |Re z| <= tol·|z| counts as lying on the imaginary axis,
-  /// (0, 1e-3]; its limit is then taken analytically.
-  double axis_tolerance = 1e-7;
+  /// A zero or pole z of G counts as lying on the imaginary axis (and its limit is taken
+  /// analytically) when |Re z| <= tol·|z| AND s² + |z|² divides the polynomial with a remainder
+  /// below 10·tol of its size, (0, 1e-6]. Kept near rounding level on purpose: a lightly damped
+  /// pole (e.g. s² + 1e-9 s + 1) is a different function from an undamped one.
+  double axis_tolerance = 1e-11;
 
   Status Validate() const;
 };
@@ -60,12 +62,13 @@ struct FrequencyBand {
 
 /// The dense logarithmic grid evaluation of G(jω), independent of the exact method.
 struct GridCheck {
-  int points = 0;
+  int points = 0;  ///< grid_points log-spaced, plus pole/zero magnitudes and exact minimisers
   double omega_min = 0.0, omega_max = 0.0;  ///< rad/s
   IndexResult output_index;  ///< min over the grid of Re[1/G(jω)]
   IndexResult input_index;   ///< min over the grid of Re G(jω)
   /// Every grid value is >= the exact infimum (to 1e-9 relative): the exact values are lower
-  /// bounds the grid confirms. (The grid cannot see limits outside its range.)
+  /// bounds the grid confirms. (The grid cannot see limits outside its range.) When false, the
+  /// exact method lost resolution and the verdict's index is the (lower) grid value instead.
   bool consistent = true;
   std::vector<double> omega, re_g, im_g, re_inv_g;  ///< samples, for the report's plots
 };
@@ -96,7 +99,8 @@ struct FilterVerdict {
   std::string FullReport() const;
 };
 
-/// Checks one filter. Errors only for invalid options (kInvalidInput).
+/// Checks one filter. Errors (kInvalidInput) for invalid options, and for coefficients whose
+/// nonzero magnitudes span more than 1e140 (their squares would underflow).
 Expected<FilterVerdict> check_filter(const TransferFunction& g,
                                      const FilterCheckOptions& options = {});
 
