@@ -3,4 +3,5 @@ ermcsi_stage(config
   SOURCES
     toml_reader.cpp
     design_config.cpp
+    tuning_config.cpp
   DEPS ermcsi_report tomlplusplus::tomlplusplus)

@@ -11,4 +11,5 @@ ermcsi_stage(report
     markdown.cpp
     design_report.cpp
     filter_report.cpp
+    tuning_report.cpp
   DEPS ${report_deps})

@@ -46,6 +46,7 @@ Expected<ParameterSpace> ParameterSpace::make(std::vector<ParameterSpec> specs) 
   }
   ParameterSpace space;
   space.specs_ = std::move(specs);
+  space.start_unit_ = space.to_unit(space.start());
   return space;
 }
 
@@ -72,6 +73,10 @@ std::vector<double> ParameterSpace::from_unit(const std::vector<double>& u) cons
   for (std::size_t i = 0; i < specs_.size(); ++i) {
     const ParameterSpec& s = specs_[i];
     const double v = std::clamp(u[i], 0.0, 1.0);
+    if (i < start_unit_.size() && v == start_unit_[i]) {
+      x[i] = s.start;
+      continue;
+    }
     // The end points map exactly onto the bounds, so "at the bound" is recognisable in reports.
     if (v == 0.0) {
       x[i] = s.lower;

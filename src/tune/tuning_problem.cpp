@@ -258,8 +258,7 @@ Status TuningProblem::Validate() const {
   }
   ERMCSI_RETURN_IF_ERROR(weights.Validate());
   ERMCSI_RETURN_IF_ERROR(require_in_range("residual_interval", residual_interval, 0.0, 1.0, true));
-  ERMCSI_RETURN_IF_ERROR(
-      require_in_range("max_steps_per_second", max_steps_per_second, 1000.0, 1e9));
+  ERMCSI_RETURN_IF_ERROR(require_in_range("max_steps_factor", max_steps_factor, 1.5, 1e4));
   ERMCSI_RETURN_IF_ERROR(require_in_range("max_sim_seconds", max_sim_seconds, 0.0, kInf, false, true));
   ERMCSI_RETURN_IF_ERROR(sim.Validate());
   return Status::Ok();
@@ -277,9 +276,10 @@ TuningProblem TuningProblem::paper_default(ControllerKind kind) {
     default: free = {"alpha", "beta", "d"}; break;
   }
   for (const auto& n : free) p.parameters.push_back(*default_parameter(kind, n, p.base));
-  // 8 s = four periods of the square wave: the adaptation transient, the strict-limit sink and
-  // the noise response all show within it (issue 5: shorter windows are the honest lever).
-  const double window = 8.0;
+  // 4 s = two periods of the square wave: the adaptation transient, the strict-limit sink and
+  // the noise response all show within it (issue 5: shorter windows are the honest lever; the
+  // noise variants, restarted every 10 ms, cost 80 % of a candidate).
+  const double window = 4.0;
   TuningScenario normal{"paper-normal", window, {}, Aggregation::kMean, 1.0};
   normal.variants = {ScenarioVariant{"nominal", std::nullopt, std::nullopt, std::nullopt},
                      ScenarioVariant{"payload 1.5 kg", 1.5, std::nullopt, std::nullopt}};
@@ -383,8 +383,7 @@ Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningP
   ThreadPool pool(threads);
   pool.run(static_cast<int>(obj->tasks_.size()), [&](int t) {
     runs[static_cast<std::size_t>(t)] =
-        simulate(obj->tasks_[static_cast<std::size_t>(t)].sim_scenario, ref,
-                 obj->sim_options(obj->tasks_[static_cast<std::size_t>(t)].sim_scenario));
+        simulate(obj->tasks_[static_cast<std::size_t>(t)].sim_scenario, ref, obj->sim_options(0));
   });
   double total_weight = 0;
   for (const auto& ts : problem.scenarios) total_weight += ts.weight;
@@ -395,6 +394,7 @@ Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningP
           "reference controller {} at the paper's parameters failed on {}: {}",
           to_string(problem.reference_controller), task.sim_scenario.name, runs[t].message()));
     task.reference = runs[t]->metrics;
+    task.reference_steps = runs[t]->solver.steps;
     const auto& ts = problem.scenarios[static_cast<std::size_t>(task.scenario)];
     int variants = std::max<int>(1, static_cast<int>(ts.variants.size()));
     const double w = ts.weight / total_weight / variants * problem.weights.iae /
@@ -405,9 +405,11 @@ Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningP
   return obj;
 }
 
-SimulatorOptions TuningObjective::sim_options(const Scenario& s) const {
+SimulatorOptions TuningObjective::sim_options(long reference_steps) const {
   SimulatorOptions o = sim_;
-  o.max_steps = std::max(1L, static_cast<long>(std::ceil(problem_.max_steps_per_second * s.duration)));
+  if (reference_steps > 0)
+    o.max_steps = std::max(1000L, static_cast<long>(std::ceil(problem_.max_steps_factor *
+                                                               static_cast<double>(reference_steps))));
   return o;
 }
 
@@ -429,7 +431,7 @@ std::string TuningObjective::precheck(const std::vector<double>& x) const {
 
 TaskOutcome TuningObjective::evaluate_task(const std::vector<double>& x, int task) const {
   const Task& t = tasks_[static_cast<std::size_t>(task)];
-  auto run = simulate(t.sim_scenario, spec_for(x), sim_options(t.sim_scenario));
+  auto run = simulate(t.sim_scenario, spec_for(x), sim_options(t.reference_steps));
   if (!run) return TaskOutcome{false, run.message(), {}, {}};
   TaskOutcome out;
   const Metrics& m = run->metrics;
@@ -471,7 +473,7 @@ std::vector<VariantOutcome> TuningObjective::evaluate_spec(const ControllerSpec&
     VariantOutcome& o = out[static_cast<std::size_t>(i)];
     o.scenario = problem_.scenarios[static_cast<std::size_t>(t.scenario)].label();
     o.variant = t.variant;
-    auto run = simulate(t.sim_scenario, spec, sim_options(t.sim_scenario));
+    auto run = simulate(t.sim_scenario, spec, sim_options(t.reference_steps));
     if (!run) {
       o.failure = run.message();
       o.cost = kInf;

@@ -41,6 +41,7 @@ std::string problem_fingerprint(const TuningProblem& p) {
                    format_number(w.sink), format_number(w.windup), format_number(w.effort),
                    format_number(w.sink_floor), format_number(w.windup_floor),
                    format_number(p.residual_interval), format_number(p.sim.rtol), p.waive_osp);
+  f += "|steps=" + format_number(p.max_steps_factor);
   const auto& b = p.base.filters;
   f += fmt::format("|base={},{},{},{},{},{},{}", format_number(b.alpha), format_number(b.beta),
                    format_number(b.eps), format_number(b.eps0), format_number(b.gamma),
@@ -215,18 +216,24 @@ Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningR
           jobs.push_back({out.validation.size() - 1, c, *sc});
       }
     }
-    SimulatorOptions so = problem.sim;
-    so.record_trajectory = false;
-    so.max_wall_seconds = problem.max_sim_seconds;
     std::vector<Expected<SimulationResult>> runs(jobs.size(), Error{});
     ThreadPool pool(options.optimizer.threads);
-    pool.run(static_cast<int>(jobs.size()), [&](int j) {
-      const Job& job = jobs[static_cast<std::size_t>(j)];
-      SimulatorOptions jo = so;
-      jo.max_steps = obj.sim_options(job.scenario).max_steps;
-      runs[static_cast<std::size_t>(j)] = simulate(
-          job.scenario, job.col < 0 ? ref : specs[static_cast<std::size_t>(job.col)].second, jo);
-    });
+    // References first: their step counts set the candidates' step limits.
+    auto run_jobs = [&](bool references) {
+      pool.run(static_cast<int>(jobs.size()), [&](int j) {
+        const Job& job = jobs[static_cast<std::size_t>(j)];
+        if ((job.col < 0) != references) return;
+        long ref_steps = 0;
+        for (std::size_t k = 0; k < jobs.size(); ++k)
+          if (jobs[k].row == job.row && jobs[k].col < 0 && runs[k]) ref_steps = runs[k]->solver.steps;
+        SimulatorOptions jo = obj.sim_options(references ? 0 : ref_steps);
+        jo.record_trajectory = false;
+        runs[static_cast<std::size_t>(j)] = simulate(
+            job.scenario, job.col < 0 ? ref : specs[static_cast<std::size_t>(job.col)].second, jo);
+      });
+    };
+    run_jobs(true);
+    run_jobs(false);
     std::vector<const Metrics*> reference(out.validation.size(), nullptr);
     for (std::size_t j = 0; j < jobs.size(); ++j)
       if (jobs[j].col < 0 && runs[j]) reference[jobs[j].row] = &runs[j]->metrics;
@@ -247,8 +254,9 @@ Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningR
     }
 
     // Step responses, full length, on a 5 ms grid.
-    SimulatorOptions to = so;
+    SimulatorOptions to = obj.sim_options(0);
     to.record_trajectory = true;
+    to.residual_interval = 0.0;
     std::vector<std::pair<std::size_t, std::size_t>> step_jobs;
     out.steps.resize(options.step_scenarios.size());
     for (std::size_t s = 0; s < options.step_scenarios.size(); ++s) {
@@ -261,9 +269,7 @@ Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningR
       const auto [s, c] = step_jobs[static_cast<std::size_t>(j)];
       auto sc = builtin_scenario(options.step_scenarios[s]);
       if (!sc) return;
-      SimulatorOptions jo = to;
-      jo.max_steps = obj.sim_options(*sc).max_steps;
-      step_runs[static_cast<std::size_t>(j)] = simulate(*sc, specs[c].second, jo);
+      step_runs[static_cast<std::size_t>(j)] = simulate(*sc, specs[c].second, to);
     });
     for (std::size_t j = 0; j < step_jobs.size(); ++j) {
       const auto [s, c] = step_jobs[j];

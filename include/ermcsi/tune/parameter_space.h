@@ -46,15 +46,18 @@ class ParameterSpace {
   std::vector<double> to_unit(const std::vector<double>& x) const;
   /// Unit box → physical. u is clamped to [0, 1] first, so the result is always within the
   /// bounds (finite-difference probes of the refinement may step slightly outside the box).
+  /// The start's unit coordinates map back to the start exactly (no log/exp round-off), so the
+  /// start point simulates exactly the paper's parameters.
   std::vector<double> from_unit(const std::vector<double>& u) const;
   std::vector<double> start() const;
-  std::vector<double> start_unit() const { return to_unit(start()); }
+  std::vector<double> start_unit() const { return start_unit_; }
 
   /// "alpha=1e+07 beta=1e+09 d=1" (shortest round-trip numbers).
   std::string describe(const std::vector<double>& x) const;
 
  private:
   std::vector<ParameterSpec> specs_;
+  std::vector<double> start_unit_;
 };
 
 }  // namespace ermcsi

@@ -79,11 +79,11 @@ struct TuningProblem {
   /// Spacing of the sampled model-following errors θ̄ − θ that form the residuals of the Ceres
   /// refinement, s, (0, 1].
   double residual_interval = 0.01;
-  /// Integrator steps allowed per simulated second, [1000, 1e9]. The paper's point needs about
-  /// 2000/s; some corners of the box (e.g. α = 1e5, β = 1e9, d <= 1 on paper-strict) chatter
-  /// into millions of steps. A candidate over the limit is infeasible ("too slow") — a step
-  /// count, unlike a wall-time limit, gives the same verdict on every machine and thread count.
-  double max_steps_per_second = 30000.0;
+  /// A candidate may take at most this many times the integrator steps the reference controller
+  /// needed on the same variant, [1.5, 1e4]; more makes it infeasible ("too slow"). Some corners
+  /// of the box (e.g. α = 1e5, β = 1e9, d <= 1 on paper-strict) chatter into millions of steps.
+  /// A step count, unlike a wall-time limit, gives the same verdict on every machine.
+  double max_steps_factor = 5.0;
   /// Per-simulation wall-time safety net, s, [0, inf); 0 = none. Only reached on a machine far
   /// slower than the step limit assumes; then determinism is lost and the report says so.
   double max_sim_seconds = 120.0;
@@ -93,8 +93,8 @@ struct TuningProblem {
 
   Status Validate() const;
   /// The default problem: `kind` with its default free parameters (type 1: α, β, d) on
-  /// paper-normal, paper-strict, paper-strict-slow (8 s windows) and paper-noise (8 s, two
-  /// noise seeds, and a 1.5 kg payload variant).
+  /// paper-normal (nominal and a 1.5 kg payload), paper-strict, paper-strict-slow and paper-noise
+  /// (two noise seeds), all over 4 s windows.
   static TuningProblem paper_default(ControllerKind kind = ControllerKind::kType1);
 };
 
@@ -157,10 +157,12 @@ class TuningObjective : public Objective {
     std::string variant;
     Scenario sim_scenario;
     Metrics reference;
+    long reference_steps = 0;  ///< integrator steps of the reference run
   };
   const std::vector<Task>& tasks() const { return tasks_; }
-  /// Simulator options for one scenario (step limit from its duration).
-  SimulatorOptions sim_options(const Scenario& s) const;
+  /// Simulator options for a run whose reference needed `reference_steps` steps (the step
+  /// limit is max_steps_factor times that; 0 = no step limit beyond the simulator's).
+  SimulatorOptions sim_options(long reference_steps) const;
   /// The variant cost c of `m` against reference `ref` (CostWeights).
   double variant_cost(const Metrics& m, const Metrics& ref) const;
   /// J from per-task variant costs (aggregation, then weighted mean).

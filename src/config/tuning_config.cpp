@@ -1,0 +1,212 @@
+#include "ermcsi/config/tuning_config.h"
+
+#include <fmt/format.h>
+
+#include "ermcsi/config/toml_reader.h"
+#include "ermcsi/tune/thread_pool.h"
+
+namespace ermcsi {
+
+TuningProblem default_problem_for(ControllerKind kind) { return TuningProblem::paper_default(kind); }
+
+TuningConfig default_tuning_config() {
+  TuningConfig c;
+  c.problem = TuningProblem::paper_default(ControllerKind::kType1);
+  c.run.optimizer.max_evals = 100;
+  c.run.optimizer.threads = ThreadPool::hardware_threads();
+  return c;
+}
+
+namespace {
+
+Status read_base(const TableReader& t, ControllerSpec* spec) {
+  FilterParameters& f = spec->filters;
+  ERMCSI_RETURN_IF_ERROR(t.get_number("alpha", &f.alpha));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("beta", &f.beta));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("eps", &f.eps));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("eps0", &f.eps0));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("gamma", &f.gamma));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("tau", &f.tau));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("d", &spec->d));
+  ERMCSI_RETURN_IF_ERROR(t.get_number_or_list("kp", &spec->kp));
+  ERMCSI_RETURN_IF_ERROR(t.get_number_or_list("ki", &spec->ki));
+  ERMCSI_RETURN_IF_ERROR(t.get_number_or_list("kd", &spec->kd));
+  return Status::Ok();
+}
+
+Status read_optimizer(const TableReader& t, OptimizerOptions* o) {
+  std::string s;
+  if (t.has("global")) {
+    ERMCSI_RETURN_IF_ERROR(t.get_string("global", &s));
+    auto a = parse_global_algorithm(s, t.field("global"));
+    if (!a) return a.error();
+    o->global = *a;
+  }
+  if (t.has("local")) {
+    ERMCSI_RETURN_IF_ERROR(t.get_string("local", &s));
+    auto a = parse_local_algorithm(s, t.field("local"));
+    if (!a) return a.error();
+    o->local = *a;
+  }
+  if (t.has("refine")) {
+    ERMCSI_RETURN_IF_ERROR(t.get_string("refine", &s));
+    auto a = parse_refine_method(s, t.field("refine"));
+    if (!a) return a.error();
+    o->refine = *a;
+  }
+  long long n = o->max_evals;
+  ERMCSI_RETURN_IF_ERROR(t.get_int("max_evals", &n));
+  o->max_evals = static_cast<long>(n);
+  ERMCSI_RETURN_IF_ERROR(t.get_number("global_fraction", &o->global_fraction));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("local_fraction", &o->local_fraction));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("max_time", &o->max_time));
+  long long seed = static_cast<long long>(o->seed);
+  ERMCSI_RETURN_IF_ERROR(t.get_int("seed", &seed));
+  if (seed < 0) return t.error_at("seed", fmt::format("value {} is outside the allowed range [0, 2^63)", seed));
+  o->seed = static_cast<unsigned long>(seed);
+  ERMCSI_RETURN_IF_ERROR(t.get_int("threads", &o->threads));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("local_xtol", &o->local_xtol));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("local_initial_step", &o->local_initial_step));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("refine_step", &o->refine_step));
+  ERMCSI_RETURN_IF_ERROR(t.get_int("refine_max_iterations", &o->refine_max_iterations));
+  return Status::Ok();
+}
+
+Status read_scenario(const TableReader& t, TuningScenario* ts) {
+  ERMCSI_RETURN_IF_ERROR(t.get_string("name", &ts->scenario));
+  std::optional<double> duration;
+  ERMCSI_RETURN_IF_ERROR(t.get_number("duration", &duration));
+  ts->duration = duration;
+  if (t.has("aggregation")) {
+    std::string s;
+    ERMCSI_RETURN_IF_ERROR(t.get_string("aggregation", &s));
+    auto a = parse_aggregation(s, t.field("aggregation"));
+    if (!a) return a.error();
+    ts->aggregation = *a;
+  }
+  ERMCSI_RETURN_IF_ERROR(t.get_number("weight", &ts->weight));
+  std::vector<TableReader> variants;
+  ERMCSI_RETURN_IF_ERROR(t.get_table_array("variant", &variants));
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    const TableReader& v = variants[i];
+    ScenarioVariant sv;
+    sv.name = fmt::format("variant {}", i + 1);
+    ERMCSI_RETURN_IF_ERROR(v.get_string("name", &sv.name));
+    std::optional<double> payload, scale;
+    ERMCSI_RETURN_IF_ERROR(v.get_number("payload", &payload));
+    ERMCSI_RETURN_IF_ERROR(v.get_number("torque_scale", &scale));
+    sv.payload = payload;
+    sv.torque_scale = scale;
+    if (v.has("noise_seed")) {
+      long long seed = 0;
+      ERMCSI_RETURN_IF_ERROR(v.get_int("noise_seed", &seed));
+      if (seed < 0)
+        return v.error_at("noise_seed", fmt::format("value {} is outside the allowed range [0, 2^63)", seed));
+      sv.noise_seed = static_cast<std::uint64_t>(seed);
+    }
+    ts->variants.push_back(sv);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Expected<TuningConfig> load_tuning_config(const std::string& path) {
+  auto doc = TomlDocument::parse_file(path);
+  if (!doc) return doc.error();
+  TableReader root(*doc);
+  std::optional<TableReader> tune;
+  ERMCSI_RETURN_IF_ERROR(root.get_table("tune", &tune));
+  TuningConfig c = default_tuning_config();
+  if (tune) {
+    const TableReader& t = *tune;
+    if (t.has("controller")) {
+      std::string s;
+      ERMCSI_RETURN_IF_ERROR(t.get_string("controller", &s));
+      auto k = parse_controller_kind(s, t.field("controller"));
+      if (!k) return k.error();
+      const auto scenarios = c.problem.scenarios;
+      c.problem = default_problem_for(*k);
+      c.problem.scenarios = scenarios;
+    }
+    if (t.has("reference_controller")) {
+      std::string s;
+      ERMCSI_RETURN_IF_ERROR(t.get_string("reference_controller", &s));
+      auto k = parse_controller_kind(s, t.field("reference_controller"));
+      if (!k) return k.error();
+      c.problem.reference_controller = *k;
+    }
+    ERMCSI_RETURN_IF_ERROR(t.get_bool("waive_osp", &c.problem.waive_osp));
+    ERMCSI_RETURN_IF_ERROR(t.get_number("residual_interval", &c.problem.residual_interval));
+    ERMCSI_RETURN_IF_ERROR(t.get_number("max_steps_factor", &c.problem.max_steps_factor));
+    ERMCSI_RETURN_IF_ERROR(t.get_number("max_sim_seconds", &c.problem.max_sim_seconds));
+    ERMCSI_RETURN_IF_ERROR(t.get_bool("pid_baseline", &c.run.pid_baseline));
+    std::optional<TableReader> base;
+    ERMCSI_RETURN_IF_ERROR(t.get_table("base", &base));
+    if (base) {
+      ERMCSI_RETURN_IF_ERROR(read_base(*base, &c.problem.base));
+      // Starts default to the (new) base values.
+      for (auto& p : c.problem.parameters) {
+        auto d = default_parameter(c.problem.controller, p.name, c.problem.base);
+        if (d) p.start = d->start;
+      }
+    }
+    std::vector<TableReader> params;
+    ERMCSI_RETURN_IF_ERROR(t.get_table_array("parameter", &params));
+    if (!params.empty()) {
+      c.problem.parameters.clear();
+      for (const auto& p : params) {
+        std::string name;
+        ERMCSI_RETURN_IF_ERROR(p.get_string("name", &name));
+        if (name.empty()) return p.error_at("name", "every [[tune.parameter]] needs a name");
+        auto spec = default_parameter(c.problem.controller, name, c.problem.base);
+        if (!spec) return p.error_at("name", spec.message());
+        ERMCSI_RETURN_IF_ERROR(p.get_number("lower", &spec->lower));
+        ERMCSI_RETURN_IF_ERROR(p.get_number("upper", &spec->upper));
+        ERMCSI_RETURN_IF_ERROR(p.get_number("start", &spec->start));
+        if (p.has("scale")) {
+          std::string s;
+          ERMCSI_RETURN_IF_ERROR(p.get_string("scale", &s));
+          auto sc = parse_parameter_scale(s, p.field("scale"));
+          if (!sc) return sc.error();
+          spec->scale = *sc;
+        }
+        c.problem.parameters.push_back(*spec);
+      }
+    }
+    std::vector<TableReader> scen;
+    ERMCSI_RETURN_IF_ERROR(t.get_table_array("scenario", &scen));
+    if (!scen.empty()) {
+      c.problem.scenarios.clear();
+      for (const auto& s : scen) {
+        TuningScenario ts;
+        ts.duration.reset();
+        ERMCSI_RETURN_IF_ERROR(read_scenario(s, &ts));
+        c.problem.scenarios.push_back(ts);
+      }
+    }
+    std::optional<TableReader> cost, opt, sim;
+    ERMCSI_RETURN_IF_ERROR(t.get_table("cost", &cost));
+    if (cost) {
+      CostWeights& w = c.problem.weights;
+      ERMCSI_RETURN_IF_ERROR(cost->get_number("iae", &w.iae));
+      ERMCSI_RETURN_IF_ERROR(cost->get_number("sink", &w.sink));
+      ERMCSI_RETURN_IF_ERROR(cost->get_number("windup", &w.windup));
+      ERMCSI_RETURN_IF_ERROR(cost->get_number("effort", &w.effort));
+      ERMCSI_RETURN_IF_ERROR(cost->get_number("sink_floor", &w.sink_floor));
+      ERMCSI_RETURN_IF_ERROR(cost->get_number("windup_floor", &w.windup_floor));
+    }
+    ERMCSI_RETURN_IF_ERROR(t.get_table("optimizer", &opt));
+    if (opt) ERMCSI_RETURN_IF_ERROR(read_optimizer(*opt, &c.run.optimizer));
+    ERMCSI_RETURN_IF_ERROR(t.get_table("simulator", &sim));
+    if (sim) ERMCSI_RETURN_IF_ERROR(sim->get_number("rtol", &c.problem.sim.rtol));
+  }
+  ERMCSI_RETURN_IF_ERROR(root.finish());
+  const Status st = c.problem.Validate();
+  if (!st.ok()) return Error{st.code(), path + ": " + st.message()};
+  const Status so = c.run.Validate();
+  if (!so.ok()) return Error{so.code(), path + ": " + so.message()};
+  return c;
+}
+
+}  // namespace ermcsi
