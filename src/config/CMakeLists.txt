@@ -4,4 +4,5 @@ ermcsi_stage(config
     toml_reader.cpp
     design_config.cpp
     tuning_config.cpp
+    scenario_config.cpp
   DEPS ermcsi_report tomlplusplus::tomlplusplus)

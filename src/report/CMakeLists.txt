@@ -12,4 +12,5 @@ ermcsi_stage(report
     design_report.cpp
     filter_report.cpp
     tuning_report.cpp
+    simulation_report.cpp
   DEPS ${report_deps})

@@ -9,5 +9,6 @@ ermcsi_stage(sim
     closed_loop.cpp
     eigen_linear_solver.cpp
     simulator.cpp
+    paper_reproduction.cpp
   DEPS ermcsi_design SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
        SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared fmt::fmt)

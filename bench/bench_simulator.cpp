@@ -1,0 +1,73 @@
+// Speed of the closed-loop simulator (issue 4, "Speed"): the 20 s paper-normal type-2 run at the
+// default tolerances with each linear solver, and its θ error against a converged run (rtol and
+// every atol 100x tighter). Reported as counters: steps, RHS evaluations, error_rad.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "ermcsi/sim/simulator.h"
+
+namespace {
+
+using namespace ermcsi;
+
+const SimulationResult& converged() {
+  static const SimulationResult r = [] {
+    SimulatorOptions o;
+    const double f = 100.0;
+    o.rtol /= f;
+    o.atol_angle /= f;
+    o.atol_velocity /= f;
+    o.atol_error_state /= f;
+    o.atol_gain /= f;
+    return *simulate(*builtin_scenario("paper-normal"),
+                     ControllerSpec::paper(ControllerKind::kType2), o);
+  }();
+  return r;
+}
+
+void run(benchmark::State& state, LinearSolverKind ls, ControllerKind kind, const char* scenario) {
+  SimulatorOptions o;
+  o.linear_solver = ls;
+  const Scenario sc = *builtin_scenario(scenario);
+  SimulationResult last;
+  for (auto _ : state) {
+    auto r = simulate(sc, ControllerSpec::paper(kind), o);
+    if (!r.ok()) {
+      state.SkipWithError(r.message().c_str());
+      return;
+    }
+    last = *r;
+  }
+  state.counters["steps"] = static_cast<double>(last.solver.steps);
+  state.counters["rhs_evals"] = static_cast<double>(last.solver.rhs_evaluations);
+  state.counters["jac_evals"] = static_cast<double>(last.solver.jacobian_evaluations);
+  if (kind == ControllerKind::kType2 && std::string(scenario) == "paper-normal") {
+    const SimulationResult& c = converged();
+    double e = 0.0;
+    for (size_t k = 0; k < std::min(c.trajectory.t.size(), last.trajectory.t.size()); ++k)
+      e = std::max(e, (c.trajectory.theta[k] - last.trajectory.theta[k]).cwiseAbs().maxCoeff());
+    state.counters["error_rad"] = e;
+  }
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(run, type2_normal_schur, LinearSolverKind::kSchur, ControllerKind::kType2,
+                  "paper-normal")
+    ->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(run, type2_normal_eigen_dense, LinearSolverKind::kEigenDense,
+                  ControllerKind::kType2, "paper-normal")
+    ->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(run, type2_normal_sundials_dense, LinearSolverKind::kSundialsDense,
+                  ControllerKind::kType2, "paper-normal")
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(run, type1_normal_schur, LinearSolverKind::kSchur, ControllerKind::kType1,
+                  "paper-normal")
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(run, type2_noise_schur, LinearSolverKind::kSchur, ControllerKind::kType2,
+                  "paper-noise")
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+
+BENCHMARK_MAIN();

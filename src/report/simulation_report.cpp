@@ -1,0 +1,274 @@
+#include "ermcsi/report/simulation_report.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "ermcsi/report/svg_plot.h"
+
+namespace ermcsi {
+namespace {
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json arr(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(num(x));
+  return a;
+}
+
+std::string list(const std::vector<double>& v, int digits = 4) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ", ") + fmt_sig(x, digits);
+  return s;
+}
+
+std::vector<double> column(const std::vector<Eigen::VectorXd>& rows, int k) {
+  std::vector<double> c;
+  c.reserve(rows.size());
+  for (const auto& r : rows) c.push_back(r(k));
+  return c;
+}
+
+std::string stem_of(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
+}
+std::string dir_of(const std::string& path) {
+  const std::string d = std::filesystem::path(path).parent_path().string();
+  return d.empty() ? "." : d;
+}
+
+// Figures of one run: per joint r, θ̄, θ (Figs. 5–8); applied torques; K_F entries (Fig. 9).
+struct RunFigures {
+  std::string joints, torques, kf;
+};
+
+RunFigures run_figures(const SimulationResult& r, const std::string& title) {
+  const Trajectory& tr = r.trajectory;
+  RunFigures f;
+  const int m = tr.theta.empty() ? 0 : static_cast<int>(tr.theta[0].size());
+  Plot pj;
+  pj.title = title + ": reference r, model θ̄ and arm θ";
+  pj.x_label = "t (s)";
+  pj.y_label = "rad";
+  pj.height = 380;
+  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
+  for (int j = 0; j < m; ++j) {
+    const std::string c = colors[(2 * j) % 4];
+    pj.series.push_back({fmt::format("r{}", j + 1), tr.t, column(tr.r, j), "#999999", true, true});
+    pj.series.push_back({fmt::format("θ̄{}", j + 1), tr.t, column(tr.theta_bar, j), "#222222", true});
+    pj.series.push_back({fmt::format("θ{}", j + 1), tr.t, column(tr.theta, j), colors[j % 4]});
+  }
+  pj.hlines = {0.0};
+  f.joints = render_svg(pj);
+  Plot pt;
+  pt.title = title + ": applied torque sat(u)";
+  pt.x_label = "t (s)";
+  pt.y_label = "N m";
+  for (int j = 0; j < m; ++j)
+    pt.series.push_back({fmt::format("u{}", j + 1), tr.t, column(tr.u, j), colors[j % 4]});
+  f.torques = render_svg(pt);
+  if (!tr.kf.empty()) {
+    Plot pk;
+    pk.title = title + ": adaptive gains K_F (entries)";
+    pk.x_label = "t (s)";
+    pk.y_label = "gain";
+    for (int i = 0; i < tr.kf_rows; ++i)
+      for (int j = 0; j < tr.kf_cols; ++j)
+        pk.series.push_back({fmt::format("KF_{}_{}", i + 1, j + 1), tr.t,
+                             column(tr.kf, i * tr.kf_cols + j), ""});
+    f.kf = render_svg(pk);
+  }
+  return f;
+}
+
+std::vector<std::string> metric_row(const std::string& name, const SimulationResult& r) {
+  const Metrics& m = r.metrics;
+  return {name,
+          list(m.iae),
+          list(m.ise),
+          list(m.itae),
+          list(m.max_abs_error),
+          fmt_sig(m.max_sink_theta1, 3),
+          list(m.peak_commanded_torque, 3),
+          list(m.saturated_fraction, 3),
+          list(m.control_effort, 4),
+          m.has_gains ? fmt_sig(m.kf_norm_final, 3) : "n/a",
+          m.has_gains ? fmt_sig(m.kf_norm_slope_last_third, 3) : "n/a",
+          r.convergence_error >= 0.0 ? fmt_sig(r.convergence_error, 2) : "not checked",
+          fmt::format("{} / {:.2f} s", r.solver.steps, r.solver.wall_seconds)};
+}
+
+const std::vector<std::string> kMetricHeader = {
+    "run", "IAE (rad s)", "ISE (rad² s)", "ITAE (rad s²)", "max |θ̄−θ| (rad)", "θ1 sink (rad)",
+    "peak commanded u (N m)", "saturated fraction", "effort ∫u² (N² m² s)", "‖K_F‖ final",
+    "‖K_F‖ slope, last third (1/s)", "convergence error (rad)", "steps / wall"};
+
+}  // namespace
+
+nlohmann::json simulation_json(const SimulationResult& r) {
+  const Metrics& m = r.metrics;
+  nlohmann::json j;
+  j["scenario"] = r.scenario;
+  j["controller"] = r.controller;
+  j["metrics"] = {{"iae", arr(m.iae)},
+                  {"ise", arr(m.ise)},
+                  {"itae", arr(m.itae)},
+                  {"max_abs_error", arr(m.max_abs_error)},
+                  {"max_sink_theta1", num(m.max_sink_theta1)},
+                  {"peak_commanded_torque", arr(m.peak_commanded_torque)},
+                  {"peak_applied_torque", arr(m.peak_applied_torque)},
+                  {"saturated_fraction", arr(m.saturated_fraction)},
+                  {"control_effort", arr(m.control_effort)},
+                  {"kp_norm_final", num(m.kp_norm_final)},
+                  {"kp_norm_max", num(m.kp_norm_max)},
+                  {"kf_norm_final", num(m.kf_norm_final)},
+                  {"kf_norm_max", num(m.kf_norm_max)},
+                  {"kf_integrator_norm_final", num(m.kf_integrator_norm_final)},
+                  {"kf_norm_slope_last_third", num(m.kf_norm_slope_last_third)}};
+  j["solver"] = {{"steps", r.solver.steps},
+                 {"rhs_evaluations", r.solver.rhs_evaluations},
+                 {"jacobian_evaluations", r.solver.jacobian_evaluations},
+                 {"restarts", r.solver.restarts},
+                 {"wall_seconds", num(r.solver.wall_seconds)}};
+  if (r.convergence_error >= 0.0) j["solver"]["convergence_error"] = num(r.convergence_error);
+  return j;
+}
+
+std::string simulation_csv(const SimulationResult& r) {
+  const Trajectory& tr = r.trajectory;
+  const int m = tr.theta.empty() ? 0 : static_cast<int>(tr.theta[0].size());
+  std::string s = "t";
+  for (const char* name : {"r", "theta_bar", "theta", "dtheta", "u_cmd", "u"})
+    for (int j = 0; j < m; ++j) s += fmt::format(",{}{}", name, j + 1);
+  for (int i = 0; i < tr.kf_rows; ++i)
+    for (int j = 0; j < tr.kf_cols; ++j) s += fmt::format(",KF_{}_{}", i + 1, j + 1);
+  s += "\n";
+  for (size_t k = 0; k < tr.t.size(); ++k) {
+    s += fmt::format("{:.17g}", tr.t[k]);
+    for (const auto* v : {&tr.r, &tr.theta_bar, &tr.theta, &tr.dtheta, &tr.u_cmd, &tr.u})
+      for (int j = 0; j < m; ++j) s += fmt::format(",{:.17g}", (*v)[k](j));
+    if (k < tr.kf.size())
+      for (Eigen::Index i = 0; i < tr.kf[k].size(); ++i) s += fmt::format(",{:.17g}", tr.kf[k](i));
+    s += "\n";
+  }
+  return s;
+}
+
+std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const Scenario& sc,
+                                                const ControllerSpec& spec,
+                                                const SimulatorOptions& opt,
+                                                const std::string& md_path,
+                                                const std::string& command) {
+  const std::string dir = dir_of(md_path), stem = stem_of(md_path);
+  const RunFigures fig = run_figures(r, fmt::format("{} / {}", r.scenario, r.controller));
+  std::vector<ReportFile> files;
+  const auto add_fig = [&](const std::string& suffix, const std::string& svg) {
+    if (svg.empty()) return std::string();
+    const std::string p = dir + "/" + stem + "-" + suffix + ".svg";
+    files.push_back({p, svg});
+    return relative_link(md_path, p);
+  };
+  const std::string fj = add_fig("joints", fig.joints), ft = add_fig("torques", fig.torques),
+                    fk = add_fig("kf", fig.kf);
+  std::string md = fmt::format("# Simulation: {} with {}\n\nRegenerate with:\n\n```\n{}\n```\n\n",
+                               r.scenario, r.controller, command);
+  md += "## Setup\n\n";
+  md += markdown_table(
+      {"item", "value"},
+      {{"scenario", sc.name},
+       {"torque limits (N m)", list(sc.torque_limits)},
+       {"t_s, ζ (reference model, sec. IV-B)", fmt::format("{} s, {}", fmt_sig(sc.settling_time), fmt_sig(sc.zeta))},
+       {"duration", fmt::format("{} s", fmt_sig(sc.duration))},
+       {"noise", sc.noise.enabled()
+                     ? fmt::format("velocity σ {} rad/s, clip ±{}, hold {} s, seed {}",
+                                   fmt_sig(sc.noise.velocity_sigma), fmt_sig(sc.noise.velocity_clip),
+                                   fmt_sig(sc.noise.hold), sc.noise.seed)
+                     : std::string("none")},
+       {"controller", to_string(spec.kind)},
+       {"α, β, ε, ε0, γ, τ, d",
+        fmt::format("{}, {}, {}, {}, {}, {}, {}", fmt_sig(spec.filters.alpha),
+                    fmt_sig(spec.filters.beta), fmt_sig(spec.filters.eps),
+                    fmt_sig(spec.filters.eps0), fmt_sig(spec.filters.gamma),
+                    fmt_sig(spec.filters.tau), fmt_sig(spec.d))},
+       {"PID kp, ki, kd", fmt::format("[{}], [{}], [{}]{}", list(spec.kp), list(spec.ki),
+                                      list(spec.kd), spec.anti_windup ? ", anti-windup" : "")},
+       {"solver", fmt::format("CVODE BDF, rtol {}, atol θ {} / θ̇ {} / x_FE {} / gains {}{}",
+                              fmt_sig(opt.rtol), fmt_sig(opt.atol_angle),
+                              fmt_sig(opt.atol_velocity), fmt_sig(opt.atol_error_state),
+                              fmt_sig(opt.atol_gain),
+                              opt.sample_rate > 0 ? fmt::format(", controller sampled at {} Hz",
+                                                                fmt_sig(opt.sample_rate))
+                                                  : std::string())}});
+  md += "\n## Metrics\n\n" + markdown_table(kMetricHeader, {metric_row(r.controller, r)});
+  md += fmt::format(
+      "\nSolver: {} steps, {} RHS evaluations, {} Jacobians, {} restarts, {:.3f} s wall.\n",
+      r.solver.steps, r.solver.rhs_evaluations, r.solver.jacobian_evaluations, r.solver.restarts,
+      r.solver.wall_seconds);
+  md += "\n## Figures\n\n";
+  if (!fj.empty()) md += fmt::format("![joints]({})\n\n", fj);
+  if (!ft.empty()) md += fmt::format("![torques]({})\n\n", ft);
+  if (!fk.empty()) md += fmt::format("![K_F]({})\n\n", fk);
+  files.push_back({md_path, md});
+  return files;
+}
+
+std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& paper,
+                                                      const std::string& md_path,
+                                                      const std::string& command) {
+  const std::string dir = dir_of(md_path), stem = stem_of(md_path);
+  std::vector<ReportFile> files;
+  std::string md = "# Paper reproduction: simulations of section IV-E (Figs. 5–9)\n\n";
+  md += fmt::format("Regenerate with (from the repository root):\n\n```\n{}\n```\n\n", command);
+  const SimulatorOptions& o = paper.options;
+  md += fmt::format(
+      "All runs: the paper's two-link arm (section IV-A), reference model ω_n = 4/t_s, ζ = 1, "
+      "C_E of eq. (20) with d = 1, square-wave references (2 s period, 0.5 rad amplitude about "
+      "0.5 rad, joint 2 delayed 0.5 s), arm at rest at θ = 0. CVODE BDF with rtol {}, atol θ {} "
+      "rad, θ̇ {} rad/s, x_FE {}, gains {}. Each run's convergence error is the largest θ "
+      "difference against a rerun with every tolerance 100x tighter. Total wall time {:.1f} s.\n\n",
+      fmt_sig(o.rtol), fmt_sig(o.atol_angle), fmt_sig(o.atol_velocity), fmt_sig(o.atol_error_state),
+      fmt_sig(o.atol_gain), paper.wall_seconds);
+  md += "The PID gains are ours (the paper does not give its \"best tuned\" gains): kp = (600, 80) "
+        "N m/rad, ki = (1500, 200) N m/(rad s), kd = (40, 5) N m s/rad on θ̄ − θ, the same under "
+        "strict limits with conditional-integration anti-windup.\n\n";
+  md += "## The paper's claims\n\n";
+  std::vector<std::vector<std::string>> rows;
+  for (const PaperClaim& c : paper.claims) rows.push_back({c.claim, c.measured, c.verdict});
+  md += markdown_table({"claim", "measured", "verdict"}, rows);
+  md += "\n## Metrics of every run\n\n";
+  rows.clear();
+  for (const PaperRun& r : paper.runs) {
+    if (!r.error.empty()) {
+      rows.push_back({r.id + " (" + r.figure + ")", "failed: " + r.error});
+      continue;
+    }
+    rows.push_back(metric_row(r.id + " (" + r.figure + ")", r.result));
+  }
+  md += markdown_table(kMetricHeader, rows);
+  md += "\n## Runs and figures\n\n";
+  for (const PaperRun& r : paper.runs) {
+    md += fmt::format("### {} — {}\n\n{}; scenario `{}`.\n\n", r.figure, r.id, r.description,
+                      r.scenario.name);
+    if (!r.error.empty()) {
+      md += fmt::format("This run failed: {}\n\n", r.error);
+      continue;
+    }
+    const RunFigures fig = run_figures(r.result, r.figure + " " + r.id);
+    const auto add = [&](const std::string& suffix, const std::string& svg, const char* alt) {
+      if (svg.empty()) return;
+      const std::string p = dir + "/figures/" + stem + "-" + r.id + "-" + suffix + ".svg";
+      files.push_back({p, svg});
+      md += fmt::format("![{}]({})\n\n", alt, relative_link(md_path, p));
+    };
+    add("joints", fig.joints, "joints");
+    if (r.id.rfind("fig9", 0) == 0)
+      add("kf", fig.kf, "K_F");
+    else
+      add("torques", fig.torques, "torques");
+  }
+  files.push_back({md_path, md});
+  return files;
+}
+
+}  // namespace ermcsi

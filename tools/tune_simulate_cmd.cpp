@@ -1,0 +1,165 @@
+// `ermcsi-tune simulate`: one closed-loop run (scenario + controller + solver options from
+// built-ins, --config TOML, then flags), printed as text or JSON, with optional CSV and Markdown
+// report; or `--paper-report PATH`, the runs behind the paper's Figs. 5–9.
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "cli_common.h"
+#include "ermcsi/config/scenario_config.h"
+#include "ermcsi/core/checks.h"
+#include "ermcsi/core/file_io.h"
+#include "ermcsi/core/parse.h"
+#include "ermcsi/report/simulation_report.h"
+#include "ermcsi/sim/paper_reproduction.h"
+#include "tune_commands.h"
+
+namespace {
+
+using namespace ermcsi;
+constexpr const char* kTool = "ermcsi-tune";
+
+struct SimFlags {
+  std::string config, scenario, controller, kp, ki, kd, csv, report, paper_report;
+  double alpha = 0, beta = 0, eps = 0, eps0 = 0, gamma = 0, tau = 0, d = 0, duration = 0,
+         rtol = 0, sample_rate = 0, max_wall = 0;
+  unsigned long long seed = 1;
+  int threads = 2;
+  bool check = false, json = false, anti_windup = false, no_convergence = false;
+};
+
+Status apply_flags(const SimFlags& f, const CLI::App& sub, SimulationConfig* c) {
+  if (sub.count("--scenario")) {
+    auto s = builtin_scenario(f.scenario, "--scenario");
+    if (!s) return s.error();
+    c->scenario = *s;
+  }
+  if (sub.count("--controller")) {
+    auto k = parse_controller_kind(f.controller, "--controller");
+    if (!k) return k.error();
+    c->controller.kind = *k;
+  }
+  FilterParameters& p = c->controller.filters;
+  if (sub.count("--alpha")) p.alpha = f.alpha;
+  if (sub.count("--beta")) p.beta = f.beta;
+  if (sub.count("--eps")) p.eps = f.eps;
+  if (sub.count("--eps0")) p.eps0 = f.eps0;
+  if (sub.count("--gamma")) p.gamma = f.gamma;
+  if (sub.count("--tau")) p.tau = f.tau;
+  if (sub.count("--d")) c->controller.d = f.d;
+  if (sub.count("--anti-windup")) c->controller.anti_windup = true;
+  const auto gains = [&](const char* flag, const std::string& text, std::vector<double>* out) -> Status {
+    if (!sub.count(flag)) return Status::Ok();
+    auto v = parse_coefficient_list(text, flag);
+    if (!v) return v.error();
+    *out = *v;
+    return Status::Ok();
+  };
+  ERMCSI_RETURN_IF_ERROR(gains("--kp", f.kp, &c->controller.kp));
+  ERMCSI_RETURN_IF_ERROR(gains("--ki", f.ki, &c->controller.ki));
+  ERMCSI_RETURN_IF_ERROR(gains("--kd", f.kd, &c->controller.kd));
+  if (sub.count("--duration")) c->scenario.duration = f.duration;
+  if (sub.count("--seed")) c->scenario.noise.seed = f.seed;
+  if (sub.count("--rtol")) c->simulator.rtol = f.rtol;
+  if (sub.count("--sample-rate")) c->simulator.sample_rate = f.sample_rate;
+  if (sub.count("--max-wall-seconds")) c->simulator.max_wall_seconds = f.max_wall;
+  if (f.check) c->simulator.check_convergence = true;
+  // Validate everything before any work (the kinds' unused fields are still checked for NaN).
+  ERMCSI_RETURN_IF_ERROR(c->scenario.Validate());
+  ERMCSI_RETURN_IF_ERROR(c->controller.Validate(c->scenario.dof()));
+  ERMCSI_RETURN_IF_ERROR(c->controller.filters.Validate());
+  ERMCSI_RETURN_IF_ERROR(c->simulator.Validate());
+  return Status::Ok();
+}
+
+int run_paper(const SimFlags& f, const std::string& command) {
+  if (const Status w = check_writable(f.paper_report); !w.ok())
+    return cli::report_error(kTool, w.error());
+  PaperReproductionOptions o;
+  o.threads = f.threads;
+  o.check_convergence = !f.no_convergence;
+  o.seed = f.seed;
+  auto paper = reproduce_paper(o);
+  if (!paper) return cli::report_error(kTool, paper.error());
+  const Status st =
+      write_report_bundle(paper_simulation_report_files(*paper, f.paper_report, command));
+  if (!st.ok()) return cli::report_error(kTool, st.error());
+  for (const PaperClaim& c : paper->claims)
+    std::cout << fmt::format("{}: {}\n  {}\n", c.verdict, c.claim, c.measured);
+  std::cout << fmt::format("wrote {} ({:.1f} s)\n", f.paper_report, paper->wall_seconds);
+  return cli::kExitOk;
+}
+
+int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& command) {
+  if (!f.paper_report.empty()) return run_paper(f, command);
+  SimulationConfig c;
+  if (!f.config.empty()) {
+    if (const Status s = load_simulation_config(f.config, &c); !s.ok())
+      return cli::report_error(kTool, s.error());
+  }
+  if (const Status s = apply_flags(f, sub, &c); !s.ok()) return cli::report_error(kTool, s.error());
+  for (const std::string* p : {&f.csv, &f.report})
+    if (!p->empty())
+      if (const Status w = check_writable(*p); !w.ok()) return cli::report_error(kTool, w.error());
+  c.simulator.record_trajectory = !f.csv.empty() || !f.report.empty();
+  auto r = simulate(c.scenario, c.controller, c.simulator);
+  if (!r) return cli::report_error(kTool, r.error());
+  if (!f.csv.empty())
+    if (const Status s = write_file_atomic(f.csv, simulation_csv(*r)); !s.ok())
+      return cli::report_error(kTool, s.error());
+  if (!f.report.empty())
+    if (const Status s = write_report_bundle(simulation_report_files(
+            *r, c.scenario, c.controller, c.simulator, f.report, command));
+        !s.ok())
+      return cli::report_error(kTool, s.error());
+  if (f.json)
+    std::cout << simulation_json(*r).dump(2) << "\n";
+  else
+    std::cout << r->FullReport();
+  return cli::kExitOk;
+}
+
+}  // namespace
+
+namespace ermcsi::cli {
+
+std::function<int()> add_simulate_command(CLI::App& app, const std::string& command) {
+  auto f = std::make_shared<SimFlags>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Simulate the closed loop (arm, reference model, controller) with CVODE");
+  sub->add_option("--config", f->config, "TOML file ([scenario], [controller], [simulator])");
+  sub->add_option("--scenario", f->scenario,
+                  "paper-normal | paper-strict | paper-strict-slow | paper-noise | paper-windup");
+  sub->add_option("--controller", f->controller, "type1 | type2 | ermcsi | mcs | pid");
+  sub->add_option("--alpha", f->alpha, "α of eq. (21), > 0 (default 1e7)");
+  sub->add_option("--beta", f->beta, "β of eq. (21), > 0 (default 1e9)");
+  sub->add_option("--eps", f->eps, "ε of eq. (21), >= 0 (default 0.1)");
+  sub->add_option("--eps0", f->eps0, "ε0 of eq. (8), >= 0 (default 0.1)");
+  sub->add_option("--gamma", f->gamma, "γ of eq. (22) in s, > 0 (default 0.01)");
+  sub->add_option("--tau", f->tau, "τ of eq. (22), > 0 (default √2)");
+  sub->add_option("--d", f->d, "d of the compensator, eq. (20), > 0.5 (default 1)");
+  sub->add_option("--kp", f->kp, "PID proportional gains, one per joint (K1,K2)");
+  sub->add_option("--ki", f->ki, "PID integral gains, one per joint");
+  sub->add_option("--kd", f->kd, "PID derivative gains, one per joint");
+  sub->add_flag("--anti-windup", f->anti_windup, "PID: conditional integration");
+  sub->add_option("--duration", f->duration, "simulated time in s, (0, 1e6]");
+  sub->add_option("--seed", f->seed, "noise seed (default 1)");
+  sub->add_option("--rtol", f->rtol, "CVODE relative tolerance, (0, 1e-2] (default 1e-10)");
+  sub->add_option("--sample-rate", f->sample_rate,
+                  "controller rate in Hz with zero-order hold (default 0 = continuous)");
+  sub->add_option("--max-wall-seconds", f->max_wall, "wall-time limit in s (0 = none)");
+  sub->add_flag("--check-convergence", f->check,
+                "rerun 100x tighter and report the largest θ difference");
+  sub->add_flag("--json", f->json, "print metrics and solver statistics as JSON");
+  sub->add_option("--csv", f->csv, "write the 1 ms time series as CSV");
+  sub->add_option("--report", f->report, "write a Markdown report with SVG plots");
+  sub->add_option("--paper-report", f->paper_report,
+                  "run the paper's Figs. 5-9 and write this Markdown report (other flags ignored "
+                  "except --seed, --threads)");
+  sub->add_option("--threads", f->threads, "concurrent runs for --paper-report (default 2)");
+  sub->add_flag("--no-convergence-check", f->no_convergence,
+                "--paper-report without the 100x tighter reruns");
+  return [f, sub, command]() { return run_simulate(*f, *sub, command); };
+}
+
+}  // namespace ermcsi::cli
