@@ -55,6 +55,21 @@ int run_main(const std::string& tool, CLI::App& app, int argc, char** argv,
              const std::function<int()>& body) {
   std::setlocale(LC_ALL, "C");  // numbers are parsed and printed with '.' everywhere
   try {
+    // CLI11 reports a mistyped subcommand only as "a subcommand is required"; name it instead.
+    const auto subcommands = app.get_subcommands([](CLI::App*) { return true; });
+    if (!subcommands.empty() && argc > 1 && argv[1][0] != '-') {
+      std::string names;
+      bool known = false;
+      for (const CLI::App* sub : subcommands) {
+        known = known || sub->check_name(argv[1]);
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      }
+      if (!known) {
+        std::fprintf(stderr, "%s: error: unknown subcommand '%s' (allowed: %s)\n", tool.c_str(),
+                     argv[1], names.c_str());
+        return kExitBadInput;
+      }
+    }
     try {
       app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
