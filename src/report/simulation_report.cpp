@@ -40,7 +40,7 @@ std::string dir_of(const std::string& path) {
 
 // Figures of one run: per joint r, θ̄, θ (Figs. 5–8); applied torques; K_F entries (Fig. 9).
 struct RunFigures {
-  std::string joints, torques, kf;
+  std::string joints, torques, kf, kf_dynamic;
 };
 
 RunFigures run_figures(const SimulationResult& r, const std::string& title) {
@@ -78,6 +78,13 @@ RunFigures run_figures(const SimulationResult& r, const std::string& title) {
         pk.series.push_back({fmt::format("KF_{}_{}", i + 1, j + 1), tr.t,
                              column(tr.kf, i * tr.kf_cols + j), ""});
     f.kf = render_svg(pk);
+    pk.title = title + ": integrator part of K_F (entries)";
+    pk.series.clear();
+    for (int i = 0; i < tr.kf_rows; ++i)
+      for (int j = 0; j < tr.kf_cols; ++j)
+        pk.series.push_back({fmt::format("KF_{}_{}", i + 1, j + 1), tr.t,
+                             column(tr.kf_dynamic, i * tr.kf_cols + j), ""});
+    f.kf_dynamic = render_svg(pk);
   }
   return f;
 }
@@ -170,7 +177,7 @@ std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const
     return relative_link(md_path, p);
   };
   const std::string fj = add_fig("joints", fig.joints), ft = add_fig("torques", fig.torques),
-                    fk = add_fig("kf", fig.kf);
+                    fk = add_fig("kf", fig.kf), fd = add_fig("kf-integrator", fig.kf_dynamic);
   std::string md = fmt::format("# Simulation: {} with {}\n\nRegenerate with:\n\n```\n{}\n```\n\n",
                                r.scenario, r.controller, command);
   md += "## Setup\n\n";
@@ -209,6 +216,7 @@ std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const
   if (!fj.empty()) md += fmt::format("![joints]({})\n\n", fj);
   if (!ft.empty()) md += fmt::format("![torques]({})\n\n", ft);
   if (!fk.empty()) md += fmt::format("![K_F]({})\n\n", fk);
+  if (!fd.empty()) md += fmt::format("![integrator part of K_F]({})\n\n", fd);
   files.push_back({md_path, md});
   return files;
 }
@@ -262,9 +270,10 @@ std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& p
       md += fmt::format("![{}]({})\n\n", alt, relative_link(md_path, p));
     };
     add("joints", fig.joints, "joints");
-    if (r.id.rfind("fig9", 0) == 0)
+    if (r.id.rfind("fig9", 0) == 0) {
       add("kf", fig.kf, "K_F");
-    else
+      add("kf-integrator", fig.kf_dynamic, "integrator part of K_F");
+    } else
       add("torques", fig.torques, "torques");
   }
   files.push_back({md_path, md});

@@ -323,6 +323,7 @@ void MetricsAccumulator::sample(ClosedLoopRun& run, double t, const double* y) {
     };
     traj_->kp.push_back(flat(g[0].full));
     traj_->kf.push_back(flat(g[1].full));
+    traj_->kf_dynamic.push_back(flat(g[1].dynamic));
     traj_->kp_rows = static_cast<int>(g[0].full.rows());
     traj_->kp_cols = static_cast<int>(g[0].full.cols());
     traj_->kf_rows = static_cast<int>(g[1].full.rows());

@@ -210,7 +210,8 @@ Expected<PaperReproduction> reproduce_paper(const PaperReproductionOptions& opti
           num(z->metrics.kf_integrator_norm_final), num(e->metrics.kf_integrator_norm_final));
       const double sz = z->metrics.kf_norm_slope_last_third, se = e->metrics.kf_norm_slope_last_third;
       const bool windup = sz > 0.0 && z->metrics.kf_integrator_norm_final > 2.0 * e->metrics.kf_integrator_norm_final;
-      const bool suppressed = std::abs(se) < 0.3 * std::abs(sz);
+      // Suppressed: the gain no longer grows (slope at most 30 % of the wind-up slope, or falling).
+      const bool suppressed = se < 0.3 * sz;
       c.verdict = windup && suppressed ? "reproduced" : (windup || suppressed) ? "partly"
                                                                                 : "not reproduced";
     } else {

@@ -71,6 +71,8 @@ struct Trajectory {
   std::vector<Eigen::VectorXd> r, theta_bar, theta, dtheta, u_cmd, u;  ///< per sample, m
   std::vector<Eigen::VectorXd> kf;  ///< K_F-like gain entries, row-major (KF_i_j), per sample
   std::vector<Eigen::VectorXd> kp;  ///< K_P-like gain entries, row-major, per sample
+  /// The strictly proper (integrator-like) part of K_F, row-major, per sample: what winds up.
+  std::vector<Eigen::VectorXd> kf_dynamic;
   int kf_rows = 0, kf_cols = 0, kp_rows = 0, kp_cols = 0;
 };
 
