@@ -22,4 +22,5 @@ run ermcsi-verify filter --type 1 --report reports/paper/filters-type1.md
 run ermcsi-verify filter --type 2 --band 0,50 --report reports/paper/filters.md
 run ermcsi-verify filter --type pi --report reports/paper/filters-pi.md
 run ermcsi-tune simulate --paper-report reports/paper/simulation.md
+run ermcsi-tune run
 exit $status

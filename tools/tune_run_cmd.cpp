@@ -95,7 +95,7 @@ Status apply_flags(const RunFlags& f, const CLI::App& sub, TuningConfig* c) {
       for (const auto& s : c->problem.scenarios)
         if (s.scenario == name) existing = &s;
       scen.push_back(existing ? *existing
-                              : TuningScenario{name, 8.0, {}, Aggregation::kMean, 1.0});
+                              : TuningScenario{name, 4.0, {}, Aggregation::kMean, 1.0});
     }
     c->problem.scenarios = scen;
   }

@@ -141,6 +141,11 @@ Expected<TuningConfig> load_tuning_config(const std::string& path) {
     ERMCSI_RETURN_IF_ERROR(t.get_number("max_steps_factor", &c.problem.max_steps_factor));
     ERMCSI_RETURN_IF_ERROR(t.get_number("max_sim_seconds", &c.problem.max_sim_seconds));
     ERMCSI_RETURN_IF_ERROR(t.get_bool("pid_baseline", &c.run.pid_baseline));
+    bool validation = true, steps = true;
+    ERMCSI_RETURN_IF_ERROR(t.get_bool("validation", &validation));
+    ERMCSI_RETURN_IF_ERROR(t.get_bool("step_responses", &steps));
+    if (!validation) c.run.validation.clear();
+    if (!steps) c.run.step_scenarios.clear();
     std::optional<TableReader> base;
     ERMCSI_RETURN_IF_ERROR(t.get_table("base", &base));
     if (base) {

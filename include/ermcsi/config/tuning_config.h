@@ -10,6 +10,8 @@
 //   max_steps_factor = 5            # steps allowed, times the reference run's, before "too slow"
 //   max_sim_seconds = 120           # per-simulation wall-time safety net, s (0 = none)
 //   pid_baseline = true             # also tune the PID with the same scenarios/budget/cost
+//   validation = true               # evaluate on the held-out full-length scenarios
+//   step_responses = true           # simulate and plot full-length step responses
 //   [tune.base]                     # fixed values (default: the paper's)
 //   alpha = 1e7  beta = 1e9  eps = 0.1  eps0 = 0.1  gamma = 0.01  tau = 1.414  d = 1
 //   kp = [600, 80]  ki = [1500, 200]  kd = [40, 5]

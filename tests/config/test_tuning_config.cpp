@@ -1,0 +1,138 @@
+// [tune] TOML table → TuningConfig: defaults, every section read, and refusals naming the key.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "ermcsi/config/tuning_config.h"
+
+using namespace ermcsi;
+
+namespace {
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "ermcsi-tuning-config-test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+}  // namespace
+
+TEST_CASE("the embedded default is type 1 over alpha, beta, d on the paper set", "[config][tune]") {
+  const TuningConfig c = default_tuning_config();
+  CHECK(c.problem.Validate().ok());
+  CHECK(c.run.Validate().ok());
+  CHECK(c.problem.controller == ControllerKind::kType1);
+  REQUIRE(c.problem.parameters.size() == 3);
+  CHECK(c.problem.parameters[0].name == "alpha");
+  CHECK(c.problem.parameters[0].scale == ParameterScale::kLog);
+  CHECK(c.problem.parameters[2].name == "d");
+  CHECK(c.problem.parameters[2].scale == ParameterScale::kLinear);
+  // Noise and payload variants are part of the default set (issue 5).
+  bool noise = false, payload = false;
+  for (const auto& s : c.problem.scenarios) {
+    noise = noise || s.scenario == "paper-noise";
+    for (const auto& v : s.variants) payload = payload || v.payload.has_value();
+  }
+  CHECK(noise);
+  CHECK(payload);
+  CHECK(c.run.pid_baseline);
+  // An empty file is the default.
+  auto e = load_tuning_config(write_temp("empty.toml", ""));
+  REQUIRE(e.ok());
+  CHECK(e->problem.parameters.size() == 3);
+}
+
+TEST_CASE("every [tune] section is read", "[config][tune]") {
+  auto c = load_tuning_config(write_temp("full.toml", R"(
+[tune]
+controller = "type2"
+waive_osp = true
+pid_baseline = false
+validation = false
+step_responses = false
+max_steps_factor = 8
+[tune.base]
+gamma = 0.02
+[[tune.parameter]]
+name = "gamma"
+lower = 0.002
+upper = 0.05
+[[tune.parameter]]
+name = "d"
+lower = 0.6
+upper = 1.8
+start = 1.2
+[[tune.scenario]]
+name = "paper-strict"
+duration = 2.5
+aggregation = "worst"
+weight = 2
+[[tune.scenario.variant]]
+name = "light"
+payload = 0.5
+[[tune.scenario.variant]]
+name = "weak"
+torque_scale = 0.9
+noise_seed = 7
+[tune.cost]
+iae = 1
+sink = 0.5
+[tune.optimizer]
+global = "GN_CRS2_LM"
+local = "LN_SBPLX"
+refine = "ridders"
+max_evals = 40
+seed = 9
+threads = 1
+)"));
+  REQUIRE(c.ok());
+  const auto& p = c->problem;
+  CHECK(p.controller == ControllerKind::kType2);
+  CHECK(p.waive_osp);
+  CHECK(p.max_steps_factor == 8);
+  CHECK(p.base.filters.gamma == 0.02);
+  REQUIRE(p.parameters.size() == 2);
+  CHECK(p.parameters[0].start == 0.02);  // from [tune.base]
+  CHECK(p.parameters[0].scale == ParameterScale::kLog);
+  CHECK(p.parameters[1].start == 1.2);
+  REQUIRE(p.scenarios.size() == 1);
+  CHECK(*p.scenarios[0].duration == 2.5);
+  CHECK(p.scenarios[0].aggregation == Aggregation::kWorst);
+  REQUIRE(p.scenarios[0].variants.size() == 2);
+  CHECK(*p.scenarios[0].variants[0].payload == 0.5);
+  CHECK(*p.scenarios[0].variants[1].torque_scale == 0.9);
+  CHECK(*p.scenarios[0].variants[1].noise_seed == 7);
+  CHECK(p.weights.sink == 0.5);
+  CHECK_FALSE(c->run.pid_baseline);
+  CHECK(c->run.validation.empty());
+  CHECK(c->run.step_scenarios.empty());
+  CHECK(c->run.optimizer.global == GlobalAlgorithm::kCrs2Lm);
+  CHECK(c->run.optimizer.local == LocalAlgorithm::kSbplx);
+  CHECK(c->run.optimizer.refine == RefineMethod::kRidders);
+  CHECK(c->run.optimizer.max_evals == 40);
+  CHECK(c->run.optimizer.seed == 9);
+}
+
+TEST_CASE("bad [tune] files are refused with the key named", "[config][tune]") {
+  auto msg = [](const std::string& name, const std::string& text) {
+    auto c = load_tuning_config(write_temp(name, text));
+    REQUIRE_FALSE(c.ok());
+    CHECK(c.error().code == ErrorCode::kInvalidInput);
+    return c.message();
+  };
+  CHECK_THAT(msg("typo.toml", "[tune.optimizer]\nmax_eval = 3\n"), Catch::Contains("max_eval"));
+  CHECK_THAT(msg("param.toml", "[[tune.parameter]]\nname = \"zeta\"\n"),
+             Catch::Contains("unknown parameter 'zeta'"));
+  CHECK_THAT(msg("inverted.toml", "[[tune.parameter]]\nname = \"d\"\nlower = 1.5\nupper = 0.9\n"),
+             Catch::Contains("d.upper"));
+  CHECK_THAT(msg("start.toml", "[[tune.parameter]]\nname = \"beta\"\nstart = 1e12\n"),
+             Catch::Contains("beta.start"));
+  CHECK_THAT(msg("budget.toml", "[tune.optimizer]\nmax_evals = 0\n"), Catch::Contains("max_evals"));
+  CHECK_THAT(msg("alg.toml", "[tune.optimizer]\nglobal = \"GN_FOO\"\n"), Catch::Contains("GN_FOO"));
+  CHECK_THAT(msg("scen.toml", "[[tune.scenario]]\nname = \"paper-strikt\"\n"),
+             Catch::Contains("paper-strikt"));
+  CHECK_THAT(msg("agg.toml", "[[tune.scenario]]\nname = \"paper-strict\"\naggregation = \"max\"\n"),
+             Catch::Contains("aggregation"));
+  CHECK_THAT(msg("ctrl.toml", "[tune]\ncontroller = \"lqr\"\n"), Catch::Contains("lqr"));
+}
