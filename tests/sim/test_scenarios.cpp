@@ -148,3 +148,25 @@ TEST_CASE("bad input is refused before any work, naming the field", "[sim][simul
   opt.rtol = std::nan("");
   CHECK(simulate(sc, spec, opt).message().find("rtol") == 0);
 }
+
+TEST_CASE("corners of the tuner's box (alpha 1e3..1e9, beta 1e5..1e11, d 0.55..2) integrate",
+          "[sim][simulator]") {
+  // SciPy's LSODA fails at beta >= 1e10 (step 7e-11); CVODE BDF with the analytic Jacobian must
+  // finish every corner, here over the first 0.5 s (the hardest, initial chattering window).
+  for (double a : {1e3, 1e9})
+    for (double b : {1e5, 1e11})
+      for (double d : {0.55, 2.0}) {
+        ControllerSpec spec = ControllerSpec::paper(ControllerKind::kType2);
+        spec.filters.alpha = a;
+        spec.filters.beta = b;
+        spec.d = d;
+        SimulatorOptions opt;
+        opt.record_trajectory = false;
+        auto r = simulate(cut("paper-normal", 0.5), spec, opt);
+        INFO("alpha " << a << " beta " << b << " d " << d << ": "
+                      << (r.ok() ? r->BriefReport() : r.message()));
+        REQUIRE(r.ok());
+        CHECK(r->solver.steps < 200000);
+        CHECK(finite(r->metrics.iae));
+      }
+}
