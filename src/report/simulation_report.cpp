@@ -254,6 +254,19 @@ std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& p
     rows.push_back(metric_row(r.id + " (" + r.figure + ")", r.result));
   }
   md += markdown_table(kMetricHeader, rows);
+  std::string loose;
+  for (const PaperRun& r : paper.runs)
+    if (r.error.empty() && r.result.convergence_error > 1e-6)
+      loose += fmt::format("{}{} ({} rad)", loose.empty() ? "" : ", ", r.id,
+                           fmt_sig(r.result.convergence_error, 2));
+  if (!loose.empty())
+    md += fmt::format(
+        "\n**Numerical accuracy.** These runs changed by more than 1e-6 rad when every tolerance "
+        "was made 100x tighter, so their trajectories are not converged at the default tolerances "
+        "and their metrics carry that uncertainty: {}. Saturated, chattering (strict limits) and "
+        "noisy runs are the sensitive ones; the qualitative findings above do not depend on "
+        "differences of this size unless stated.\n",
+        loose);
   md += "\n## Runs and figures\n\n";
   for (const PaperRun& r : paper.runs) {
     md += fmt::format("### {} — {}\n\n{}; scenario `{}`.\n\n", r.figure, r.id, r.description,

@@ -37,6 +37,15 @@ PaperRun make_run(const std::string& id, const std::string& figure, const std::s
 
 std::string num(double v, int digits = 3) { return fmt::format("{:.{}g}", v, digits); }
 
+// Largest −θ1 while r1 <= 0 after t0, from the recorded 1 ms trajectory.
+double late_sink(const SimulationResult& r, double t0) {
+  double s = 0.0;
+  const Trajectory& tr = r.trajectory;
+  for (size_t k = 0; k < tr.t.size(); ++k)
+    if (tr.t[k] >= t0 && tr.r[k](0) <= 0.0) s = std::max(s, -tr.theta[k](0));
+  return s;
+}
+
 }  // namespace
 
 Expected<PaperReproduction> reproduce_paper(const PaperReproductionOptions& options) {
@@ -153,14 +162,20 @@ Expected<PaperReproduction> reproduce_paper(const PaperReproductionOptions& opti
   }
   {
     const auto *a = get("fig6-type1"), *b = get("fig6-type2"), *b1 = get("fig6-type2-g001");
-    PaperClaim c{"Fig. 6(c): type 2 with γ = 0.04 almost prevents the sink (only early in the "
-                 "adaptation)", "", ""};
+    PaperClaim c{"Fig. 6(c): type 2 with γ = 0.04 almost prevents the sink; it appears only in "
+                 "the early stages of adaptation", "", ""};
     if (a && b && b1) {
-      c.measured = fmt::format("θ1 sink: type 1 {} rad, type 2 γ 0.04 {} rad, type 2 γ 0.01 {} rad",
-                               num(a->metrics.max_sink_theta1), num(b->metrics.max_sink_theta1),
-                               num(b1->metrics.max_sink_theta1));
-      const double sa = a->metrics.max_sink_theta1, sb = b->metrics.max_sink_theta1;
-      c.verdict = sb < 0.3 * sa ? "reproduced" : sb < sa ? "partly" : "not reproduced";
+      const double la = late_sink(*a, 4.0), lb = late_sink(*b, 4.0), lb1 = late_sink(*b1, 4.0);
+      c.measured = fmt::format(
+          "θ1 sink over the whole run / after t = 4 s: type 1 {} / {} rad, type 2 γ 0.04 {} / {} "
+          "rad, type 2 γ 0.01 {} / {} rad",
+          num(a->metrics.max_sink_theta1), num(la), num(b->metrics.max_sink_theta1), num(lb),
+          num(b1->metrics.max_sink_theta1), num(lb1));
+      const bool early_only = lb < 0.3 * b->metrics.max_sink_theta1;
+      const bool better_than_type1 = lb < 0.5 * la && b->metrics.max_sink_theta1 < a->metrics.max_sink_theta1;
+      c.verdict = early_only && better_than_type1 ? "reproduced"
+                  : (early_only || lb < la)      ? "partly"
+                                                 : "not reproduced";
     }
     out.claims.push_back(c);
   }
