@@ -99,7 +99,10 @@ TableReader::TableReader(const toml::table* table, std::string prefix, std::stri
       source_(std::move(source)),
       tracker_(std::move(tracker)) {}
 
-bool TableReader::has(const std::string& key) const { return table_->contains(key); }
+bool TableReader::has(const std::string& key) const {
+  tracker_->asked.insert(field(key));  // a key asked about is a known key (for suggestions)
+  return table_->contains(key);
+}
 
 std::string TableReader::field(const std::string& key) const { return join(prefix_, key); }
 

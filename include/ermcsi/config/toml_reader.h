@@ -45,6 +45,7 @@ class TableReader {
   /// The reader of the document's root table.
   explicit TableReader(const TomlDocument& document);
 
+  /// Whether `key` is present. Counts as asking for it: a known key, for finish()'s suggestions.
   bool has(const std::string& key) const;
   /// "prefix.key" as used in messages.
   std::string field(const std::string& key) const;
