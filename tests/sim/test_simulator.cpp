@@ -1,7 +1,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstdlib>
 
 #include "ermcsi/sim/simulator.h"
 
@@ -94,31 +93,4 @@ TEST_CASE("linear solvers and Jacobians agree", "[sim][simulator]") {
   CHECK(max_theta_diff(*schur, *dense) < 1e-6);
   CHECK(max_theta_diff(*schur, *stock) < 1e-6);
   CHECK(max_theta_diff(*schur, *fd) < 1e-6);
-}
-
-TEST_CASE("explore", "[.explore]") {
-  const char* kind = std::getenv("K") ? std::getenv("K") : "type2";
-  const double T = std::getenv("T") ? std::atof(std::getenv("T")) : 1.2;
-  const int solver = std::getenv("LS") ? std::atoi(std::getenv("LS")) : 0;
-  Scenario sc = short_scenario(std::getenv("SC") ? std::getenv("SC") : "paper-normal", T);
-  auto k = parse_controller_kind(kind, "k");
-  std::vector<SimulationResult> runs;
-  for (double rtol : {1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13}) {
-    SimulatorOptions opt;
-    opt.linear_solver = static_cast<LinearSolverKind>(solver);
-    if (std::getenv("FD")) opt.jacobian = JacobianMode::kFiniteDifference;
-    const double f = rtol / 1e-10;
-    opt.rtol = rtol;
-    opt.atol_angle *= f; opt.atol_velocity *= f; opt.atol_error_state *= f; opt.atol_gain *= f;
-    if (std::getenv("AA")) opt.atol_angle = std::atof(std::getenv("AA")) * f;
-    if (std::getenv("AE")) opt.atol_error_state = std::atof(std::getenv("AE")) * f;
-    if (std::getenv("AG")) opt.atol_gain = std::atof(std::getenv("AG")) * f;
-    if (std::getenv("AV")) opt.atol_velocity = std::atof(std::getenv("AV")) * f;
-    auto r = simulate(sc, ControllerSpec::paper(*k), opt);
-    if (!r.ok()) { WARN(rtol << ": " << r.message()); continue; }
-    runs.push_back(*r);
-    WARN("rtol " << rtol << ": steps " << r->solver.steps << " rhs " << r->solver.rhs_evaluations << " jac " << r->solver.jacobian_evaluations << " setups " << r->solver.linear_setups << " wall " << r->solver.wall_seconds << " iae1 " << r->metrics.iae[0]);
-  }
-  for (size_t i = 0; i + 1 < runs.size(); ++i)
-    WARN("diff vs finest: run " << i << ": " << max_theta_diff(runs[i], runs.back()));
 }
