@@ -293,7 +293,8 @@ std::vector<ReportFile> render_tuning_report(const TuningRunResult& run,
       if (s.name == "refine" && s.ssq_before > 0)
         extra = fmt::format(" (½‖r‖² {} → {})", fmt_sig(s.ssq_before, 4), fmt_sig(s.ssq_after, 4));
       rows.push_back({s.name, s.algorithm, fmt::format("{}/{}", s.evaluations, s.budget),
-                      cost_text(s.cost_before), cost_text(s.cost_after),
+                      std::isfinite(s.cost_before) ? cost_text(s.cost_before) : "none",
+                      cost_text(s.cost_after),
                       s.improved() ? "yes" : "no", short_reason(s.stop_reason) + extra,
                       fmt_sig(s.wall_seconds, 3)});
     }
@@ -305,7 +306,7 @@ std::vector<ReportFile> render_tuning_report(const TuningRunResult& run,
     out += fmt::format(
         "\n{} objective calls: {} simulated, {} cache hits, {} replayed from a checkpoint, **{} "
         "rejected** by the stability pre-check, **{} infeasible** (diverged or too slow); {:.1f} "
-        "s, {:.2f} simulated candidates per second.\n\n",
+        "s, {:.2f} simulated candidates per second (wall time on a shared machine).\n\n",
         op.evaluations, op.computed, op.cache_hits, op.replayed, op.rejected, op.infeasible,
         op.wall_seconds, op.wall_seconds > 0 ? op.computed / op.wall_seconds : 0.0);
     return out;

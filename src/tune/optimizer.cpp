@@ -436,10 +436,14 @@ std::string run_refine(Evaluator& ev, OptimizationResult& result, const Optimize
   so.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  stage.ssq_after = summary.final_cost;
-  // The point Ceres returns counts like any other (usually a cache hit).
-  if (ev.stop_reason().empty()) ev.evaluate(u);
+  // The point Ceres returns counts like any other (usually a cache hit). When Ceres gave up
+  // (final_cost < 0), ½‖r‖² is reported at the best point instead.
+  stage.ssq_after = summary.final_cost >= 0 ? summary.final_cost : half_ssq(result.best_eval.residuals);
+  const std::string stopped = ev.stop_reason();
+  if (stopped.empty()) ev.evaluate(u);
   if (!callback.reason.empty()) return callback.reason;
+  // A residual evaluation refused because the budget ran out ends Ceres with FAILURE; say why.
+  if (!stopped.empty()) return stopped;
   std::string msg = summary.message;
   for (char& c : msg)
     if (c == '\n') c = ' ';

@@ -265,12 +265,23 @@ Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningR
       for (std::size_t c = 0; c < specs.size(); ++c) step_jobs.push_back({s, c});
     }
     std::vector<Expected<SimulationResult>> step_runs(step_jobs.size(), Error{});
-    pool.run(static_cast<int>(step_jobs.size()), [&](int j) {
-      const auto [s, c] = step_jobs[static_cast<std::size_t>(j)];
-      auto sc = builtin_scenario(options.step_scenarios[s]);
-      if (!sc) return;
-      step_runs[static_cast<std::size_t>(j)] = simulate(*sc, specs[c].second, to);
-    });
+    // The paper's parameters first: their step counts cap the others (as for the tasks).
+    auto run_steps = [&](bool paper) {
+      pool.run(static_cast<int>(step_jobs.size()), [&](int j) {
+        const auto [s, c] = step_jobs[static_cast<std::size_t>(j)];
+        if ((c == 0) != paper) return;
+        auto sc = builtin_scenario(options.step_scenarios[s]);
+        if (!sc) return;
+        SimulatorOptions jo = to;
+        if (!paper)
+          for (std::size_t k = 0; k < step_jobs.size(); ++k)
+            if (step_jobs[k].first == s && step_jobs[k].second == 0 && step_runs[k])
+              jo.max_steps = obj.sim_options(step_runs[k]->solver.steps).max_steps;
+        step_runs[static_cast<std::size_t>(j)] = simulate(*sc, specs[c].second, jo);
+      });
+    };
+    run_steps(true);
+    run_steps(false);
     for (std::size_t j = 0; j < step_jobs.size(); ++j) {
       const auto [s, c] = step_jobs[j];
       StepTrace& tr = out.steps[s].traces[c];
