@@ -182,6 +182,13 @@ std::string claim_text(const FilterRun& run) {
                      *run.type == FilterType::kType1 ? "type 1" : "type 2",
                      holds ? "it holds at these parameters"
                            : "it does NOT hold at these parameters");
+    if (*run.type == FilterType::kType1)
+      s += fmt::format(
+          "\nIn closed form (table below) the type-1 pair is OSP exactly when ε > 0, ε0 > 0 and "
+          "βε0 > α; ε = ε0 is not needed. Here βε0 = {} and α = {}. As Remark 2 says, the K_F "
+          "path's condition is the stricter one (G_P needs only ε > 0). The paper writes "
+          "(1/(q+ε))G_f in the claim where eq. (19) has ε0; the check uses ε0.\n",
+          sig(run.parameters.beta * run.parameters.eps0), sig(run.parameters.alpha));
     if (*run.type == FilterType::kType2 && gp && !gp->osp)
       s += "\nType 2's G_P = β/(γ²q² + τγq + 1) has Re[1/G_P(jω)] = (1 − γ²ω²)/β, which tends to −∞: "
            "it is not OSP for any γ > 0 (its relative degree is 2). Re G_P(jω) < 0 on " +
