@@ -172,6 +172,54 @@ std::vector<std::vector<std::pair<double, double>>> to_pixels(const std::vector<
   return runs;
 }
 
+// Clips a polyline to a rectangle (Liang–Barsky per segment), splitting it where it leaves.
+// Renderers draw points far outside the viewport badly (stray strokes), and the file shrinks.
+std::vector<std::vector<std::pair<double, double>>> clip_run(
+    const std::vector<std::pair<double, double>>& run, double xmin, double xmax, double ymin,
+    double ymax) {
+  std::vector<std::vector<std::pair<double, double>>> out(1);
+  auto inside = [&](const std::pair<double, double>& p) {
+    return p.first >= xmin && p.first <= xmax && p.second >= ymin && p.second <= ymax;
+  };
+  if (run.size() == 1) {
+    if (inside(run[0])) out.back().push_back(run[0]);
+    return out;
+  }
+  for (size_t i = 1; i < run.size(); ++i) {
+    const auto a = run[i - 1], b = run[i];
+    const double dx = b.first - a.first, dy = b.second - a.second;
+    double t0 = 0.0, t1 = 1.0;
+    bool visible = true;
+    const double p[4] = {-dx, dx, -dy, dy};
+    const double q[4] = {a.first - xmin, xmax - a.first, a.second - ymin, ymax - a.second};
+    for (int k = 0; k < 4 && visible; ++k) {
+      if (p[k] == 0.0) {
+        if (q[k] < 0.0) visible = false;
+      } else {
+        const double t = q[k] / p[k];
+        if (p[k] < 0.0)
+          t0 = std::max(t0, t);
+        else
+          t1 = std::min(t1, t);
+        if (t0 > t1) visible = false;
+      }
+    }
+    if (!visible) {
+      if (!out.back().empty()) out.emplace_back();
+      continue;
+    }
+    const std::pair<double, double> c{a.first + t0 * dx, a.second + t0 * dy};
+    const std::pair<double, double> d{a.first + t1 * dx, a.second + t1 * dy};
+    if (out.back().empty() || out.back().back() != c) {
+      if (!out.back().empty()) out.emplace_back();
+      out.back().push_back(c);
+    }
+    out.back().push_back(d);
+    if (t1 < 1.0) out.emplace_back();
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string render_svg(const Plot& plot) {
@@ -296,7 +344,11 @@ std::string render_svg(const Plot& plot) {
       xs = s.x;
       ys = s.y;
     }
-    for (const auto& run : to_pixels(xs, ys, ax, ay)) {
+    std::vector<std::vector<std::pair<double, double>>> runs;
+    for (const auto& raw : to_pixels(xs, ys, ax, ay))
+      for (auto& clipped : clip_run(raw, ax.p0 - 2, ax.p1 + 2, ay.p1 - 2, ay.p0 + 2))
+        runs.push_back(std::move(clipped));
+    for (const auto& run : runs) {
       if (run.empty()) continue;
       if (s.markers) {
         for (const auto& p : run)

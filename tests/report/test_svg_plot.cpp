@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "ermcsi/report/markdown.h"
@@ -73,4 +74,32 @@ TEST_CASE("markdown helpers format tables and numbers", "[report][markdown]") {
   CHECK(fmt_sig(-INFINITY) == "-inf");
   CHECK(fmt_sig(0.5) == "0.5");
   CHECK(relative_link("reports/paper/filters.md", "reports/paper/figures/a.svg") == "figures/a.svg");
+}
+
+TEST_CASE("render_svg clips lines to the plot area", "[report][svg]") {
+  Plot plot;
+  plot.y_min = -1;
+  plot.y_max = 1;
+  PlotSeries s;
+  s.x = {0, 1, 2, 3};
+  s.y = {0, 1e12, 0, 0.5};  // a spike a trillion plot-heights tall
+  plot.series.push_back(s);
+  const std::string svg = render_svg(plot);
+  // Every coordinate of the drawn paths stays within the SVG canvas (720 x 360).
+  size_t pos = 0;
+  while ((pos = svg.find("<path d=\"", pos)) != std::string::npos) {
+    const size_t end = svg.find('"', pos + 9);
+    std::string d = svg.substr(pos + 9, end - pos - 9);
+    for (char& c : d)
+      if (c == 'M' || c == 'L') c = ' ';
+    std::istringstream in(d);
+    double v = 0;
+    while (in >> v) {
+      CHECK(v >= -5.0);
+      CHECK(v <= 725.0);
+    }
+    pos = end;
+  }
+  // The spike is cut where it leaves the area: two visible pieces, rising and falling.
+  CHECK(count(svg, "<path ") == 2);
 }
