@@ -19,7 +19,9 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(ERMCSI_WERROR)
   add_compile_options(-Werror)
 endif()
-if(ERMCSI_SANITIZE)
+# The fuzz build is also the sanitizer build (same flags), so CI compiles the library twice, not
+# three times: once with gcc for the release tests, once with clang for sanitizers and fuzzing.
+if(ERMCSI_SANITIZE OR ERMCSI_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -29,8 +31,7 @@ if(ERMCSI_FUZZ)
     message(FATAL_ERROR "ERMCSI_FUZZ needs clang: configure with CXX=clang++-14")
   endif()
   # Coverage instrumentation for libFuzzer on all our code; the fuzz mains add -fsanitize=fuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)

@@ -3,7 +3,8 @@
 # configures and builds, then runs the job named by the first argument:
 #   paper     the paper reproduction: writes reports/paper/*.md and their SVG plots
 #   test      the whole test suite (ctest), as CI runs it
-#   sanitize  the test suite under AddressSanitizer + UBSan (separate build-asan/ tree)
+#   sanitize  the test suite under AddressSanitizer + UBSan, built with clang in build-asan/ (the
+#             same tree tools/fuzz.sh uses for the fuzz targets); tests tagged [long] are skipped
 set -euo pipefail
 job=${1:-}
 case "$job" in paper|test|sanitize) ;; *) echo "usage: tools/setup.sh paper|test|sanitize" >&2; exit 2 ;; esac
@@ -12,6 +13,7 @@ cd "$(dirname "$0")/.."
 packages="cmake ninja-build g++ pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libfmt-dev
   catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libsundials-dev libbenchmark-dev
   librsvg2-bin"
+[ "$job" = sanitize ] && packages="$packages clang-14 libclang-rt-14-dev"
 missing=""
 for p in $packages; do
   dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"
@@ -24,8 +26,7 @@ fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
 if [ "$job" = sanitize ]; then
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DERMCSI_SANITIZE=ON \
-    -DERMCSI_BUILD_BENCH=OFF -DERMCSI_SKIP_LONG_TESTS=ON
+  bash tools/configure-asan.sh
   cmake --build build-asan -j "$jobs"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j "$jobs"

@@ -2,7 +2,8 @@
 set(fuzz_targets
   "fuzz_coefficients:ermcsi_core"
   "fuzz_matrix:ermcsi_core"
-  "fuzz_toml:ermcsi_config")
+  "fuzz_toml:ermcsi_config"
+  "fuzz_config:ermcsi_config")
 foreach(entry IN LISTS fuzz_targets)
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)
