@@ -39,7 +39,7 @@ TEST_CASE("controller off: reference model follows the closed form and the free 
   const Trajectory& tr = r->trajectory;
   REQUIRE(tr.t.size() == 1501);
   // ζ = 1: θ̄ step response 1 − (1 + ω t) e^{−ω t}, ω = 4/0.3; joint 1 steps up at 0 and down
-  // at 1, joint 2 steps up at 0.5. Tolerance 1e-7 rad: rtol 1e-10 with restarts at the edges.
+  // at 1, joint 2 steps up at 0.5. Tolerance 1e-7 rad: rtol 1e-12 with restarts at the edges.
   const double w = 4.0 / 0.3;
   const auto step = [w](double t) { return t <= 0 ? 0.0 : 1.0 - (1.0 + w * t) * std::exp(-w * t); };
   auto arm = PlanarArm::create(sc.arm);
@@ -71,6 +71,57 @@ TEST_CASE("default tolerances converge: type 2 on paper-normal within 1e-6 rad o
   CHECK(r->convergence_error < 1e-6);
   // And it really tracks joint 2 closely (joint 1 saturates at 30 N m in the first swing).
   CHECK(r->metrics.iae[1] < 0.01);
+}
+
+TEST_CASE("default tolerances converge under strict limits: type 2, gamma 0.04, paper-strict, "
+          "first 2 s", "[sim][simulator]") {
+  // Joint 1 saturates after the step down at t = 1; the old defaults (rtol 1e-10, atols
+  // 1e-13/1e-11/1e-14) were 2e-5 rad off a 100x tighter run at t = 1.515 s.
+  Scenario sc = short_scenario("paper-strict", 2.0);
+  ControllerSpec spec = ControllerSpec::paper(ControllerKind::kType2);
+  spec.filters.gamma = 0.04;
+  SimulatorOptions opt;
+  opt.check_convergence = true;
+  auto r = simulate(sc, spec, opt);
+  REQUIRE(r.ok());
+  INFO(r->FullReport());
+  CHECK(r->convergence_error >= 0.0);
+  CHECK(r->convergence_error < 1e-6);
+}
+
+TEST_CASE("default tolerances converge under strict limits: type 1, paper-strict-slow, 3.6 s",
+          "[sim][simulator]") {
+  // Joint 1 enters saturation and falls open loop until the joint-2 edge at 3.5 s; a timing
+  // error at the saturation switch grows linearly there. The old defaults were 2.2e-6 rad off.
+  Scenario sc = short_scenario("paper-strict-slow", 3.6);
+  ControllerSpec spec = ControllerSpec::paper(ControllerKind::kType1);
+  spec.filters.gamma = 0.04;
+  SimulatorOptions opt;
+  opt.check_convergence = true;
+  auto r = simulate(sc, spec, opt);
+  REQUIRE(r.ok());
+  INFO(r->FullReport());
+  CHECK(r->convergence_error >= 0.0);
+  CHECK(r->convergence_error < 1e-6);
+}
+
+TEST_CASE("default tolerances converge on the strict-limit paper scenarios over 20 s",
+          "[sim][simulator][long]") {
+  // Issue 4: θ within 1e-6 rad of a 100x tighter run on the noise-free paper scenarios. The
+  // worst measured at the defaults is 2.7e-7 rad (paper-strict, type 2, t = 1.51 s).
+  for (const char* name : {"paper-strict", "paper-strict-slow"})
+    for (ControllerKind kind : {ControllerKind::kType1, ControllerKind::kType2}) {
+      ControllerSpec spec = ControllerSpec::paper(kind);
+      spec.filters.gamma = 0.04;
+      SimulatorOptions opt;
+      opt.check_convergence = true;
+      opt.record_trajectory = false;
+      auto r = simulate(*builtin_scenario(name), spec, opt);
+      INFO(name << " " << to_string(kind));
+      REQUIRE(r.ok());
+      INFO(r->FullReport());
+      CHECK(r->convergence_error < 1e-6);
+    }
 }
 
 TEST_CASE("linear solvers and Jacobians agree", "[sim][simulator]") {
