@@ -108,7 +108,7 @@ TEST_CASE("default tolerances converge under strict limits: type 1, paper-strict
 TEST_CASE("default tolerances converge on the strict-limit paper scenarios over 20 s",
           "[sim][simulator][long]") {
   // Issue 4: θ within 1e-6 rad of a 100x tighter run on the noise-free paper scenarios. The
-  // worst measured at the defaults is 2.7e-7 rad (paper-strict, type 2, t = 1.51 s).
+  // worst measured at the defaults is 4.5e-7 rad (paper-strict, type 2, t = 1.51 s).
   for (const char* name : {"paper-strict", "paper-strict-slow"})
     for (ControllerKind kind : {ControllerKind::kType1, ControllerKind::kType2}) {
       ControllerSpec spec = ControllerSpec::paper(kind);

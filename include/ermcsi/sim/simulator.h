@@ -31,20 +31,21 @@ enum class LinearSolverKind {
 struct SimulatorOptions {
   /// Relative tolerance of CVODE, (0, 1e-2]. Default 1e-12. On the strict-limit scenarios the
   /// error is made where a joint enters saturation (a kink in the RHS): its timing error becomes
-  /// a velocity error that the open-loop saturated arm carries ballistically. Measured against
-  /// 100x tighter runs over 20 s (paper-strict, paper-strict-slow; type 1, type 2, γ = 0.04):
-  /// rtol 1e-10 and the old atols 1e-13/1e-11/1e-14 give 2e-5…1e-3 rad, rtol 1e-11 with these
-  /// atols up to 2.8e-6, 3e-12 up to 4.4e-7, 1e-12 up to 2.7e-7 rad. Looser is not faster.
+  /// a velocity error that the open-loop saturated arm carries ballistically until the next
+  /// reference edge. Measured against 100x tighter runs over 20 s (paper-strict,
+  /// paper-strict-slow; type 1, type 2, γ = 0.04): rtol 1e-10 with atols 1e-13/1e-11/1e-14 gives
+  /// 2e-5…3e-4 rad, rtol 1e-11 with the defaults below up to 3.6e-6, rtol 1e-12 with them at most
+  /// 4.5e-7 rad (paper-strict, type 2, t = 1.51 s). Looser is not faster (chattering).
   double rtol = 1e-12;
   /// Absolute tolerances per state group. The control law reacts to x_PE = x̄ − x, which is
   /// 1e-4…1e-3 while tracking and multiplied by β ~ 1e9, so θ, θ̇ and x_FE need absolute
-  /// tolerances far below their own size (near θ = 0 and at the saturation switches they
-  /// decide the accuracy: at rtol 1e-11, 10x looser ones give 3.6e-6 rad instead of 4.3e-7 rad on
-  /// 14 s of paper-strict-slow, type 1).
-  /// The gain states (1e4…1e6) need none tighter: 1e-4 or 1e-6 measured no better than 1e-2.
-  double atol_angle = 1e-15;      ///< absolute tolerance of θ and θ̄, rad, (0, inf)
-  double atol_velocity = 1e-13;   ///< of θ̇ and dθ̄/dt, rad/s, (0, inf)
-  double atol_error_state = 1e-16;  ///< of x_FE / x_I / PID integral, rad s, (0, inf)
+  /// tolerances far below their own size; near θ = 0 and at the saturation switches they decide
+  /// the accuracy (at rtol 1e-12, 10x looser ones leave paper-strict-slow type 1 at 7.2e-7 rad;
+  /// 10x tighter ones cost 23 % more steps on paper-normal). The gain states (1e4…1e6) need no
+  /// tighter atol: 1e-4 or 1e-6 measured no better than 1e-2.
+  double atol_angle = 1e-14;      ///< absolute tolerance of θ and θ̄, rad, (0, inf)
+  double atol_velocity = 1e-12;   ///< of θ̇ and dθ̄/dt, rad/s, (0, inf)
+  double atol_error_state = 1e-15;  ///< of x_FE / x_I / PID integral, rad s, (0, inf)
   double atol_gain = 1e-2;        ///< of the adaptive-gain filter states (gain units), (0, inf)
   JacobianMode jacobian = JacobianMode::kAnalytic;
   LinearSolverKind linear_solver = LinearSolverKind::kSchur;
