@@ -144,7 +144,7 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
   sub->add_flag("--anti-windup", f->anti_windup, "PID: conditional integration");
   sub->add_option("--duration", f->duration, "simulated time in s, (0, 1e6]");
   sub->add_option("--seed", f->seed, "noise seed (default 1)");
-  sub->add_option("--rtol", f->rtol, "CVODE relative tolerance, (0, 1e-2] (default 1e-10)");
+  sub->add_option("--rtol", f->rtol, "CVODE relative tolerance, (0, 1e-2] (default 1e-12)");
   sub->add_option("--sample-rate", f->sample_rate,
                   "controller rate in Hz with zero-order hold (default 0 = continuous)");
   sub->add_option("--max-wall-seconds", f->max_wall, "wall-time limit in s (0 = none)");
