@@ -92,7 +92,7 @@ TEST_CASE("higher order via --coeffs and --q identity, and a Q file", "[cli][des
   CHECK(jf["inputs"]["q"] == "explicit");
 }
 
-TEST_CASE("--report writes the Markdown report and its figure", "[cli][design]") {
+TEST_CASE("the --report flag writes the Markdown report and its figure", "[cli][design]") {
   const fs::path dir = temp_dir("report");
   const fs::path md = dir / "sub" / "design.md";
   const auto r = run_command(design() + " --report " + md.string());
