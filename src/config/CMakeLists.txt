@@ -5,4 +5,5 @@ ermcsi_stage(config
     design_config.cpp
     tuning_config.cpp
     scenario_config.cpp
+    controller_keys.cpp
   DEPS ermcsi_report tomlplusplus::tomlplusplus)

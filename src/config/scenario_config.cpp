@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "controller_keys.h"
 #include "ermcsi/config/toml_reader.h"
 #include "ermcsi/core/file_io.h"
 
@@ -79,14 +80,7 @@ Status read_controller(const TableReader& t, ControllerSpec* c) {
     if (!k) return k.error();
     c->kind = *k;
   }
-  FilterParameters& f = c->filters;
-  ERMCSI_RETURN_IF_ERROR(t.get_number("alpha", &f.alpha));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("beta", &f.beta));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("eps", &f.eps));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("eps0", &f.eps0));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("gamma", &f.gamma));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("tau", &f.tau));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("d", &c->d));
+  ERMCSI_RETURN_IF_ERROR(read_filter_keys(t, c));
   ERMCSI_RETURN_IF_ERROR(t.get_number_list("kp", &c->kp));
   ERMCSI_RETURN_IF_ERROR(t.get_number_list("ki", &c->ki));
   ERMCSI_RETURN_IF_ERROR(t.get_number_list("kd", &c->kd));

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "controller_keys.h"
 #include "ermcsi/config/toml_reader.h"
 #include "ermcsi/tune/thread_pool.h"
 
@@ -20,14 +21,7 @@ TuningConfig default_tuning_config() {
 namespace {
 
 Status read_base(const TableReader& t, ControllerSpec* spec) {
-  FilterParameters& f = spec->filters;
-  ERMCSI_RETURN_IF_ERROR(t.get_number("alpha", &f.alpha));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("beta", &f.beta));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("eps", &f.eps));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("eps0", &f.eps0));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("gamma", &f.gamma));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("tau", &f.tau));
-  ERMCSI_RETURN_IF_ERROR(t.get_number("d", &spec->d));
+  ERMCSI_RETURN_IF_ERROR(read_filter_keys(t, spec));
   ERMCSI_RETURN_IF_ERROR(t.get_number_or_list("kp", &spec->kp));
   ERMCSI_RETURN_IF_ERROR(t.get_number_or_list("ki", &spec->ki));
   ERMCSI_RETURN_IF_ERROR(t.get_number_or_list("kd", &spec->kd));

@@ -1,0 +1,17 @@
+#include "controller_keys.h"
+
+namespace ermcsi {
+
+Status read_filter_keys(const TableReader& t, ControllerSpec* spec) {
+  FilterParameters& f = spec->filters;
+  ERMCSI_RETURN_IF_ERROR(t.get_number("alpha", &f.alpha));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("beta", &f.beta));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("eps", &f.eps));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("eps0", &f.eps0));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("gamma", &f.gamma));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("tau", &f.tau));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("d", &spec->d));
+  return Status::Ok();
+}
+
+}  // namespace ermcsi
