@@ -9,6 +9,7 @@ ermcsi_stage(report
   SOURCES
     svg_plot.cpp
     markdown.cpp
+    json_values.cpp
     design_report.cpp
     filter_report.cpp
     tuning_report.cpp

@@ -6,20 +6,17 @@
 #include <filesystem>
 
 #include "ermcsi/report/svg_plot.h"
+#include "ermcsi/report/json_values.h"
 
 namespace ermcsi {
 namespace {
 
-nlohmann::json number(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  return v;
-}
 
 nlohmann::json rows(const Eigen::MatrixXd& m) {
   nlohmann::json out = nlohmann::json::array();
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
     nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(number(m(i, j)));
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(json_number(m(i, j)));
     out.push_back(row);
   }
   return out;
@@ -27,7 +24,7 @@ nlohmann::json rows(const Eigen::MatrixXd& m) {
 
 nlohmann::json list(const std::vector<double>& v) {
   nlohmann::json out = nlohmann::json::array();
-  for (double x : v) out.push_back(number(x));
+  for (double x : v) out.push_back(json_number(x));
   return out;
 }
 
@@ -83,15 +80,15 @@ nlohmann::json design_result_json(const DesignResult& r) {
   inputs["order"] = r.model.order;
   inputs["q"] = to_string(o.q);
   inputs["d"] = list(o.d);
-  inputs["condition_warning"] = number(o.condition_warning);
+  inputs["condition_warning"] = json_number(o.condition_warning);
   inputs["abar_given"] = o.model.abar.has_value();
   nlohmann::json joints = nlohmann::json::array();
   if (!o.model.abar)
     for (const auto& s : o.model.joints) {
       nlohmann::json js;
-      js["settling_time"] = s.settling_time ? number(*s.settling_time) : nlohmann::json(nullptr);
-      js["wn"] = s.wn ? number(*s.wn) : nlohmann::json(nullptr);
-      js["zeta"] = (s.settling_time || s.wn) ? number(s.zeta) : nlohmann::json(nullptr);
+      js["settling_time"] = s.settling_time ? json_number(*s.settling_time) : nlohmann::json(nullptr);
+      js["wn"] = s.wn ? json_number(*s.wn) : nlohmann::json(nullptr);
+      js["zeta"] = (s.settling_time || s.wn) ? json_number(s.zeta) : nlohmann::json(nullptr);
       js["coeffs"] = list(s.coeffs);
       joints.push_back(js);
     }
@@ -105,15 +102,15 @@ nlohmann::json design_result_json(const DesignResult& r) {
   j["Q"] = rows(r.Q);
   j["P"] = rows(r.P);
   j["C_E"] = rows(r.C_E);
-  j["residual"] = number(r.residual);
-  j["relative_residual"] = number(r.relative_residual);
-  j["condition"] = number(r.condition);
+  j["residual"] = json_number(r.residual);
+  j["relative_residual"] = json_number(r.relative_residual);
+  j["condition"] = json_number(r.condition);
   j["condition_method"] = r.lyapunov.condition_method;
-  j["sep"] = number(r.lyapunov.sep);
-  j["symmetry_error"] = number(r.lyapunov.symmetry_error);
-  j["min_eig_P"] = number(r.min_eig_P);
-  j["min_eig_Q"] = number(r.min_eig_Q);
-  j["kyp_error"] = number(r.kyp_error);
+  j["sep"] = json_number(r.lyapunov.sep);
+  j["symmetry_error"] = json_number(r.lyapunov.symmetry_error);
+  j["min_eig_P"] = json_number(r.min_eig_P);
+  j["min_eig_Q"] = json_number(r.min_eig_Q);
+  j["kyp_error"] = json_number(r.kyp_error);
   j["hurwitz"] = r.hurwitz;
   j["spr"] = r.spr;
   j["all_checks_passed"] = r.all_passed();
@@ -121,33 +118,33 @@ nlohmann::json design_result_json(const DesignResult& r) {
   j["spr_check"] = {{"spr", v.spr},
                     {"frequency_ok", v.frequency_ok},
                     {"limit_ok", v.limit_ok},
-                    {"spectral_abscissa", number(v.spectral_abscissa)},
+                    {"spectral_abscissa", json_number(v.spectral_abscissa)},
                     {"grid_points", v.grid_points},
-                    {"omega_min", number(v.omega_min)},
-                    {"omega_max", number(v.omega_max)},
-                    {"min_eig", number(v.min_eig)},
-                    {"min_eig_omega", number(v.min_eig_omega)},
-                    {"min_weighted_eig", number(v.min_weighted_eig)},
-                    {"min_weighted_omega", number(v.min_weighted_omega)},
-                    {"omega_scale", number(v.omega_scale)},
-                    {"dc_min_eig", number(v.dc_min_eig)},
-                    {"cb_asymmetry", number(v.cb_asymmetry)},
-                    {"limit_min_eig", number(v.limit_min_eig)},
+                    {"omega_min", json_number(v.omega_min)},
+                    {"omega_max", json_number(v.omega_max)},
+                    {"min_eig", json_number(v.min_eig)},
+                    {"min_eig_omega", json_number(v.min_eig_omega)},
+                    {"min_weighted_eig", json_number(v.min_weighted_eig)},
+                    {"min_weighted_omega", json_number(v.min_weighted_omega)},
+                    {"omega_scale", json_number(v.omega_scale)},
+                    {"dc_min_eig", json_number(v.dc_min_eig)},
+                    {"cb_asymmetry", json_number(v.cb_asymmetry)},
+                    {"limit_min_eig", json_number(v.limit_min_eig)},
                     {"reason", v.reason}};
   if (r.closed_form)
     j["closed_form"] = {{"P", rows(r.closed_form->P)},
                         {"C_E", rows(r.closed_form->C_E)},
-                        {"P_relative_error", number(r.closed_form->P_relative_error)},
-                        {"C_E_relative_error", number(r.closed_form->C_E_relative_error)},
-                        {"tolerance", number(r.closed_form->tolerance)}};
+                        {"P_relative_error", json_number(r.closed_form->P_relative_error)},
+                        {"C_E_relative_error", json_number(r.closed_form->C_E_relative_error)},
+                        {"tolerance", json_number(r.closed_form->tolerance)}};
   else
     j["closed_form"] = nullptr;
   nlohmann::json checks = nlohmann::json::array();
   for (const auto& c : r.checks)
     checks.push_back({{"name", c.name},
                       {"statement", c.statement},
-                      {"value", number(c.value)},
-                      {"threshold", number(c.threshold)},
+                      {"value", json_number(c.value)},
+                      {"threshold", json_number(c.threshold)},
                       {"passed", c.passed},
                       {"warning_only", c.warning_only}});
   j["checks"] = checks;

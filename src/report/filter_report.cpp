@@ -9,17 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include "ermcsi/report/svg_plot.h"
+#include "ermcsi/report/json_values.h"
 
 namespace ermcsi {
 namespace {
 
 using json = nlohmann::ordered_json;
 
-json number(double v) {
-  if (std::isfinite(v)) return v;
-  if (std::isnan(v)) return nullptr;
-  return v > 0 ? "inf" : "-inf";
-}
 
 std::string sig(double v) { return fmt_sig(v, 6); }
 std::string omega(double w) { return std::isinf(w) ? "∞" : sig(w); }
@@ -219,33 +215,33 @@ std::string render_filter_json(const FilterRun& run) {
     f["num"] = v.filter.num;
     f["den"] = v.filter.den;
     f["poles"] = json::array();
-    for (const auto& p : v.poles) f["poles"].push_back({number(p.real()), number(p.imag())});
+    for (const auto& p : v.poles) f["poles"].push_back({json_number(p.real()), json_number(p.imag())});
     f["stable"] = v.stable;
     f["osp"] = v.osp;
     f["boundary"] = v.stable && v.output_index.boundary;
     f["reason"] = v.reason;
-    f["output_passivity_index"] = number(v.output_index.value);
-    f["output_passivity_frequency"] = number(v.output_index.frequency);
-    f["input_passivity_index"] = number(v.input_index.value);
-    f["input_passivity_frequency"] = number(v.input_index.frequency);
-    f["worst_frequency"] = number(v.worst_frequency());
+    f["output_passivity_index"] = json_number(v.output_index.value);
+    f["output_passivity_frequency"] = json_number(v.output_index.frequency);
+    f["input_passivity_index"] = json_number(v.input_index.value);
+    f["input_passivity_frequency"] = json_number(v.input_index.frequency);
+    f["worst_frequency"] = json_number(v.worst_frequency());
     f["negative_real_bands"] = json::array();
-    for (const auto& b : v.negative_real_bands) f["negative_real_bands"].push_back({number(b.low), number(b.high)});
+    for (const auto& b : v.negative_real_bands) f["negative_real_bands"].push_back({json_number(b.low), json_number(b.high)});
     if (v.band) {
-      f["band"] = {{"range", {number(v.band->band.low), number(v.band->band.high)}},
+      f["band"] = {{"range", {json_number(v.band->band.low), json_number(v.band->band.high)}},
                    {"osp", v.band->osp},
-                   {"output_passivity_index", number(v.band->output_index.value)},
-                   {"output_passivity_frequency", number(v.band->output_index.frequency)},
-                   {"input_passivity_index", number(v.band->input_index.value)},
-                   {"input_passivity_frequency", number(v.band->input_index.frequency)}};
+                   {"output_passivity_index", json_number(v.band->output_index.value)},
+                   {"output_passivity_frequency", json_number(v.band->output_index.frequency)},
+                   {"input_passivity_index", json_number(v.band->input_index.value)},
+                   {"input_passivity_frequency", json_number(v.band->input_index.frequency)}};
     }
     f["grid_check"] = {{"points", v.grid.points},
-                       {"omega_min", number(v.grid.omega_min)},
-                       {"omega_max", number(v.grid.omega_max)},
-                       {"output_passivity_index", number(v.grid.output_index.value)},
-                       {"output_passivity_frequency", number(v.grid.output_index.frequency)},
-                       {"input_passivity_index", number(v.grid.input_index.value)},
-                       {"input_passivity_frequency", number(v.grid.input_index.frequency)},
+                       {"omega_min", json_number(v.grid.omega_min)},
+                       {"omega_max", json_number(v.grid.omega_max)},
+                       {"output_passivity_index", json_number(v.grid.output_index.value)},
+                       {"output_passivity_frequency", json_number(v.grid.output_index.frequency)},
+                       {"input_passivity_index", json_number(v.grid.input_index.value)},
+                       {"input_passivity_frequency", json_number(v.grid.input_index.frequency)},
                        {"consistent", v.grid.consistent}};
     f["notes"] = v.notes;
     j["filters"].push_back(f);
@@ -262,8 +258,8 @@ std::string render_filter_json(const FilterRun& run) {
       c.push_back({{"filter", k.filter}, {"condition", k.condition}, {"evaluated", k.evaluated}, {"holds", k.holds}});
     j["closed_form"] = {
         {"conditions", c},
-        {"G_P", {{"formula", run.closed_form->gp.formula}, {"index", number(run.closed_form->gp.index)}, {"osp", run.closed_form->gp.osp}}},
-        {"G_F/(s+eps0)", {{"formula", run.closed_form->kf.formula}, {"index", number(run.closed_form->kf.index)}, {"osp", run.closed_form->kf.osp}}}};
+        {"G_P", {{"formula", run.closed_form->gp.formula}, {"index", json_number(run.closed_form->gp.index)}, {"osp", run.closed_form->gp.osp}}},
+        {"G_F/(s+eps0)", {{"formula", run.closed_form->kf.formula}, {"index", json_number(run.closed_form->kf.index)}, {"osp", run.closed_form->kf.osp}}}};
   }
   return j.dump(2) + "\n";
 }

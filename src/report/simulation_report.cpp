@@ -6,14 +6,14 @@
 #include <filesystem>
 
 #include "ermcsi/report/svg_plot.h"
+#include "ermcsi/report/json_values.h"
 
 namespace ermcsi {
 namespace {
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 nlohmann::json arr(const std::vector<double>& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(num(x));
+  for (double x : v) a.push_back(json_number(x));
   return a;
 }
 
@@ -122,23 +122,23 @@ nlohmann::json simulation_json(const SimulationResult& r) {
                   {"ise", arr(m.ise)},
                   {"itae", arr(m.itae)},
                   {"max_abs_error", arr(m.max_abs_error)},
-                  {"max_sink_theta1", num(m.max_sink_theta1)},
+                  {"max_sink_theta1", json_number(m.max_sink_theta1)},
                   {"peak_commanded_torque", arr(m.peak_commanded_torque)},
                   {"peak_applied_torque", arr(m.peak_applied_torque)},
                   {"saturated_fraction", arr(m.saturated_fraction)},
                   {"control_effort", arr(m.control_effort)},
-                  {"kp_norm_final", num(m.kp_norm_final)},
-                  {"kp_norm_max", num(m.kp_norm_max)},
-                  {"kf_norm_final", num(m.kf_norm_final)},
-                  {"kf_norm_max", num(m.kf_norm_max)},
-                  {"kf_integrator_norm_final", num(m.kf_integrator_norm_final)},
-                  {"kf_norm_slope_last_third", num(m.kf_norm_slope_last_third)}};
+                  {"kp_norm_final", json_number(m.kp_norm_final)},
+                  {"kp_norm_max", json_number(m.kp_norm_max)},
+                  {"kf_norm_final", json_number(m.kf_norm_final)},
+                  {"kf_norm_max", json_number(m.kf_norm_max)},
+                  {"kf_integrator_norm_final", json_number(m.kf_integrator_norm_final)},
+                  {"kf_norm_slope_last_third", json_number(m.kf_norm_slope_last_third)}};
   j["solver"] = {{"steps", r.solver.steps},
                  {"rhs_evaluations", r.solver.rhs_evaluations},
                  {"jacobian_evaluations", r.solver.jacobian_evaluations},
                  {"restarts", r.solver.restarts},
-                 {"wall_seconds", num(r.solver.wall_seconds)}};
-  if (r.convergence_error >= 0.0) j["solver"]["convergence_error"] = num(r.convergence_error);
+                 {"wall_seconds", json_number(r.solver.wall_seconds)}};
+  if (r.convergence_error >= 0.0) j["solver"]["convergence_error"] = json_number(r.convergence_error);
   return j;
 }
 

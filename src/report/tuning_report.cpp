@@ -7,17 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "ermcsi/report/svg_plot.h"
+#include "ermcsi/report/json_values.h"
 
 namespace ermcsi {
 
 namespace {
 using nlohmann::json;
 
-json num(double v) {
-  if (std::isfinite(v)) return v;
-  if (std::isnan(v)) return "n/a";
-  return v > 0 ? "inf" : "-inf";
-}
 
 json metrics_json(const VariantOutcome& o) {
   json j;
@@ -29,19 +25,19 @@ json metrics_json(const VariantOutcome& o) {
   const Metrics& m = o.metrics;
   auto arr = [](const std::vector<double>& v) {
     json a = json::array();
-    for (double x : v) a.push_back(num(x));
+    for (double x : v) a.push_back(json_number(x));
     return a;
   };
-  j["cost"] = num(o.cost);
+  j["cost"] = json_number(o.cost);
   j["iae"] = arr(m.iae);
   j["ise"] = arr(m.ise);
   j["itae"] = arr(m.itae);
-  j["max_sink_theta1"] = num(m.max_sink_theta1);
+  j["max_sink_theta1"] = json_number(m.max_sink_theta1);
   j["peak_commanded_torque"] = arr(m.peak_commanded_torque);
   j["saturated_fraction"] = arr(m.saturated_fraction);
   j["control_effort"] = arr(m.control_effort);
-  j["kf_norm_final"] = num(m.kf_norm_final);
-  j["kf_norm_slope_last_third"] = num(m.kf_norm_slope_last_third);
+  j["kf_norm_final"] = json_number(m.kf_norm_final);
+  j["kf_norm_slope_last_third"] = json_number(m.kf_norm_slope_last_third);
   return j;
 }
 
@@ -52,20 +48,20 @@ json controller_json(const TunedController& tc) {
   json best = json::object();
   json paper = json::object();
   for (std::size_t i = 0; i < o.names.size(); ++i) {
-    best[o.names[i]] = num(o.best_x[i]);
-    paper[o.names[i]] = num(o.start_x[i]);
+    best[o.names[i]] = json_number(o.best_x[i]);
+    paper[o.names[i]] = json_number(o.start_x[i]);
   }
   j["best"] = best;
   j["paper"] = paper;
-  j["best_cost"] = num(o.found_feasible ? o.best_eval.cost : INFINITY);
-  j["baseline_cost"] = num(o.start_eval.cost);
+  j["best_cost"] = json_number(o.found_feasible ? o.best_eval.cost : INFINITY);
+  j["baseline_cost"] = json_number(o.start_eval.cost);
   j["evaluations"] = o.evaluations;
   j["rejected"] = o.rejected;
   j["infeasible"] = o.infeasible;
   j["computed"] = o.computed;
   j["cache_hits"] = o.cache_hits;
   j["replayed"] = o.replayed;
-  j["wall_seconds"] = num(o.wall_seconds);
+  j["wall_seconds"] = json_number(o.wall_seconds);
   j["seed"] = o.seed;
   j["threads"] = o.threads;
   j["partial"] = o.partial;
@@ -77,11 +73,11 @@ json controller_json(const TunedController& tc) {
     st["algorithm"] = s.algorithm;
     st["evaluations"] = s.evaluations;
     st["budget"] = s.budget;
-    st["cost_before"] = num(s.cost_before);
-    st["cost_after"] = num(s.cost_after);
+    st["cost_before"] = json_number(s.cost_before);
+    st["cost_after"] = json_number(s.cost_after);
     st["improved"] = s.improved();
     st["stop_reason"] = s.stop_reason;
-    st["wall_seconds"] = num(s.wall_seconds);
+    st["wall_seconds"] = json_number(s.wall_seconds);
     stages.push_back(st);
   }
   j["stages"] = stages;
@@ -146,13 +142,13 @@ Plot cost_plot(const TunedController& tc, const std::string& title) {
 
 std::string render_tuning_json(const TuningRunResult& run) {
   json j = controller_json(run.main);
-  j["paper_cost"] = num(run.main.paper_cost);
-  j["tuned_cost"] = num(run.main.tuned_cost);
+  j["paper_cost"] = json_number(run.main.paper_cost);
+  j["tuned_cost"] = json_number(run.main.tuned_cost);
   j["osp_waived"] = run.problem.waive_osp;
   j["partial"] = run.partial;
   if (run.partial) j["partial_reason"] = run.partial_reason;
-  j["wall_seconds"] = num(run.wall_seconds);
-  j["tuning_wall_seconds"] = num(run.main.optimization.wall_seconds);
+  j["wall_seconds"] = json_number(run.wall_seconds);
+  j["tuning_wall_seconds"] = json_number(run.main.optimization.wall_seconds);
   if (run.pid) j["pid"] = controller_json(*run.pid);
   json val = json::array();
   for (const auto& r : run.validation) {
