@@ -16,7 +16,9 @@ function(ermcsi_stage_tests stage)
   endif()
   add_executable(test_${stage} ${sources})
   target_link_libraries(test_${stage} PRIVATE ermcsi_${stage} Catch2::Catch2WithMain)
-  target_include_directories(test_${stage} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # src/ too: some tests check internal kernels (the N_Vector and linear-solver back ends).
+  target_include_directories(test_${stage} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                   ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(test_${stage} PRIVATE
     ERMCSI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ERMCSI_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")

@@ -8,6 +8,7 @@ ermcsi_stage(sim
     metrics.cpp
     closed_loop.cpp
     eigen_linear_solver.cpp
+    fast_serial_vector.cpp
     simulator.cpp
     paper_reproduction.cpp
   DEPS ermcsi_design SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared

@@ -240,47 +240,71 @@ MetricsAccumulator::MetricsAccumulator(const ClosedLoopModel& model, Trajectory*
   u_.assign(M, 0.0);
   r_.assign(M, 0.0);
   xm_.assign(static_cast<size_t>(model.mn), 0.0);
+  for (Point* p : {&left_, &right_})
+    for (std::vector<double>* v : {&p->abs_e, &p->dabs_e, &p->e2, &p->de2, &p->effort, &p->saturated})
+      v->assign(M, 0.0);
   m_.has_gains = model.controller->name() != "pid";
 }
 
-void MetricsAccumulator::start(ClosedLoopRun& run, const double* y) { peaks(run, 0.0, y); }
-
-void MetricsAccumulator::quadrature(ClosedLoopRun& run, double t, const double* y, double w) {
+void MetricsAccumulator::evaluate(ClosedLoopRun& run, double t, const double* y, Point* p) {
   const int m = model_.m, mn = model_.mn;
   run.command(t, y, u_.data());
+  p->t = t;
   for (int i = 0; i < m; ++i) {
     const size_t I = static_cast<size_t>(i);
     const double e = y[mn + 2 * i] - y[2 * i];
+    const double de = y[mn + 2 * i + 1] - y[2 * i + 1];
     const double L = model_.limits[I];
     const double ua = std::clamp(u_[I], -L, L);
-    m_.iae[I] += w * std::abs(e);
-    m_.ise[I] += w * e * e;
-    m_.itae[I] += w * t * std::abs(e);
-    m_.control_effort[I] += w * ua * ua;
-    if (std::abs(u_[I]) >= L) sat_time_[I] += w;
+    p->abs_e[I] = std::abs(e);
+    p->dabs_e[I] = e > 0.0 ? de : e < 0.0 ? -de : 0.0;
+    p->e2[I] = e * e;
+    p->de2[I] = 2.0 * e * de;
+    p->effort[I] = ua * ua;
+    p->saturated[I] = std::abs(u_[I]) >= L ? 1.0 : 0.0;
   }
 }
 
-void MetricsAccumulator::peaks(ClosedLoopRun& run, double t, const double* y) {
-  const int m = model_.m, mn = model_.mn;
-  run.command(t, y, u_.data());
+void MetricsAccumulator::peaks(const Point& p, const double* y) {
+  const int m = model_.m;
   for (int i = 0; i < m; ++i) {
     const size_t I = static_cast<size_t>(i);
     const double L = model_.limits[I];
     m_.peak_commanded_torque[I] = std::max(m_.peak_commanded_torque[I], std::abs(u_[I]));
     m_.peak_applied_torque[I] =
         std::max(m_.peak_applied_torque[I], std::min(std::abs(u_[I]), L));
-    m_.max_abs_error[I] = std::max(m_.max_abs_error[I], std::abs(y[mn + 2 * i] - y[2 * i]));
+    m_.max_abs_error[I] = std::max(m_.max_abs_error[I], p.abs_e[I]);
   }
-  if (model_.reference.value(0, t) <= 0.0)
+  if (model_.reference.value(0, p.t) <= 0.0)
     m_.max_sink_theta1 = std::max(m_.max_sink_theta1, -y[0]);
 }
 
-void MetricsAccumulator::step(ClosedLoopRun& run, double t, const double* y) { peaks(run, t, y); }
+void MetricsAccumulator::begin_segment(ClosedLoopRun& run, double t, const double* y) {
+  evaluate(run, t, y, &left_);
+  peaks(left_, y);
+}
+
+void MetricsAccumulator::step(ClosedLoopRun& run, double t, const double* y) {
+  evaluate(run, t, y, &right_);
+  peaks(right_, y);
+  const Point& a = left_;
+  const Point& b = right_;
+  const double h = b.t - a.t, h2 = h * h / 12.0;
+  for (size_t I = 0; I < m_.iae.size(); ++I) {
+    m_.iae[I] += 0.5 * h * (a.abs_e[I] + b.abs_e[I]) + h2 * (a.dabs_e[I] - b.dabs_e[I]);
+    m_.ise[I] += 0.5 * h * (a.e2[I] + b.e2[I]) + h2 * (a.de2[I] - b.de2[I]);
+    // f = t|e|, f' = |e| + t d|e|/dt
+    const double fa = a.t * a.abs_e[I], fb = b.t * b.abs_e[I];
+    const double dfa = a.abs_e[I] + a.t * a.dabs_e[I], dfb = b.abs_e[I] + b.t * b.dabs_e[I];
+    m_.itae[I] += 0.5 * h * (fa + fb) + h2 * (dfa - dfb);
+    m_.control_effort[I] += 0.5 * h * (a.effort[I] + b.effort[I]);
+    sat_time_[I] += 0.5 * h * (a.saturated[I] + b.saturated[I]);
+  }
+  std::swap(left_, right_);
+}
 
 void MetricsAccumulator::sample(ClosedLoopRun& run, double t, const double* y) {
   const int m = model_.m, mn = model_.mn;
-  peaks(run, t, y);
   run.measure(y, xm_.data());
   run.reference(t, r_.data());
   ControllerSignals s{xm_.data(), y + mn, r_.data()};

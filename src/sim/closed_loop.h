@@ -64,22 +64,35 @@ class ClosedLoopRun {
   ControllerJacobian cj_;
 };
 
-/// Accumulates the Metrics of issue 4 from accepted steps, quadrature points and grid samples.
+/// Accumulates the Metrics of issue 4 from accepted steps and grid samples.
+///
+/// The integral metrics use the step end points only, so they cost no interpolation and no extra
+/// controller evaluation: IAE, ISE and ITAE by the end-corrected trapezoid rule
+/// h/2 (f0 + f1) + h²/12 (f0' − f1') (fourth order, like two-point Gauss, because ė = dθ̄/dt − θ̇
+/// is part of the state), the control effort and the saturated time by the trapezoid rule (their
+/// integrands involve u, whose derivative is not at hand).
 class MetricsAccumulator {
  public:
   MetricsAccumulator(const ClosedLoopModel& model, Trajectory* trajectory);
-  void start(ClosedLoopRun& run, const double* y);
-  /// Adds weight·integrand(t, y) to the integral metrics.
-  void quadrature(ClosedLoopRun& run, double t, const double* y, double weight);
-  /// Peaks and sink at an accepted step.
+  /// The left end of the next step: at t = 0 and after every restart (the segment's constants —
+  /// noise, reference, held torque — apply from here, so u may jump).
+  void begin_segment(ClosedLoopRun& run, double t, const double* y);
+  /// An accepted step ending at (t, y): integrals over the step, peaks and sink at its end.
   void step(ClosedLoopRun& run, double t, const double* y);
   /// An output-grid sample: gain norms, slope data, the trajectory.
   void sample(ClosedLoopRun& run, double t, const double* y);
   Metrics finish(ClosedLoopRun& run, const double* y);
 
  private:
-  void peaks(ClosedLoopRun& run, double t, const double* y);
+  // Integrands and their time derivatives at one point.
+  struct Point {
+    double t = 0.0;
+    std::vector<double> abs_e, dabs_e, e2, de2, effort, saturated;
+  };
+  void evaluate(ClosedLoopRun& run, double t, const double* y, Point* p);
+  void peaks(const Point& p, const double* y);
   const ClosedLoopModel& model_;
+  Point left_, right_;
   Trajectory* traj_;
   Metrics m_;
   std::vector<double> sat_time_;

@@ -145,21 +145,15 @@ class GainController final : public Controller {
     for (int i = 0; i < m_; ++i) u[i] = 0.0;
     for (const GainBlock& b : blocks_) {
       const double* sv = source(b.source, s, c, xpe.data());
-      for (int i = 0; i < m_; ++i)
-        for (int j = 0; j < b.sdim; ++j) {
-          const int idx = b.offset + (i * b.sdim + j) * b.k;
-          const double S = y(i) * sv[j];
-          double K = b.D * S;
-          for (int l = 0; l < b.k; ++l) K += b.C(l) * c[idx + l];
-          u[i] += K * sv[j];
-          if (c_dot) {
-            for (int l = 0; l < b.k; ++l) {
-              double d = b.B(l) * S;
-              for (int q = 0; q < b.k; ++q) d += b.A(l, q) * c[idx + q];
-              c_dot[idx + l] = d;
-            }
-          }
-        }
+      // This is the innermost loop of every RHS evaluation: the common filter orders get
+      // compile-time loop bounds (same arithmetic, same order).
+      switch (b.k) {
+        case 0: accumulate<0>(b, y.data(), sv, c, u, c_dot); break;
+        case 1: accumulate<1>(b, y.data(), sv, c, u, c_dot); break;
+        case 2: accumulate<2>(b, y.data(), sv, c, u, c_dot); break;
+        case 3: accumulate<3>(b, y.data(), sv, c, u, c_dot); break;
+        default: accumulate<-1>(b, y.data(), sv, c, u, c_dot); break;
+      }
     }
     if (c_dot) {
       if (xi_ == Xi::kFiltered)
@@ -249,6 +243,33 @@ class GainController final : public Controller {
   }
 
  private:
+  // u_i += K_ij s_j with K_ij = D y_i s_j + C z_ij, and ż_ij = A z_ij + B y_i s_j, for one
+  // gain block (eqs. (18), (19)); K = filter order, or -1 for a run-time order.
+  template <int K>
+  void accumulate(const GainBlock& b, const double* y, const double* sv, const double* c,
+                  double* u, double* c_dot) const {
+    const int k = K >= 0 ? K : b.k;
+    const double* A = b.A.data();  // column-major k x k
+    const double* B = b.B.data();
+    const double* C = b.C.data();
+    for (int i = 0; i < m_; ++i)
+      for (int j = 0; j < b.sdim; ++j) {
+        const int idx = b.offset + (i * b.sdim + j) * k;
+        const double* z = c + idx;
+        const double S = y[i] * sv[j];
+        double Kij = b.D * S;
+        for (int l = 0; l < k; ++l) Kij += C[l] * z[l];
+        u[i] += Kij * sv[j];
+        if (c_dot) {
+          for (int l = 0; l < k; ++l) {
+            double d = B[l] * S;
+            for (int q = 0; q < k; ++q) d += A[q * k + l] * z[q];
+            c_dot[idx + l] = d;
+          }
+        }
+      }
+  }
+
   const double* source(Source src, const ControllerSignals& s, const double* c,
                        const double* xpe) const {
     switch (src) {

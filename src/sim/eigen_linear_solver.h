@@ -3,7 +3,12 @@
 // block. The filter states z enter only through u (m rows) and their own dynamics ∂ż/∂z are
 // block diagonal with tiny blocks (the filter order), so
 //   M = [M11 M12; M21 M22],  S = M11 − M12 M22⁻¹ M21  (core_size x core_size)
-// replaces a 36 x 36 LU by a 12 x 12 one plus block-diagonal work.
+// replaces a 36 x 36 LU by a 12 x 12 one plus block-diagonal work; M12 has only the m nonzero
+// rows of the joint accelerations, which the solver finds and exploits.
+//
+// The matrix stores J once and represents M = scale·J + shift·I lazily: CVODE copies its saved
+// Jacobian and forms I − γJ at every linear-solver setup (about one in six steps), and doing
+// that on the dense n x n array cost more than the Schur solve itself.
 #pragma once
 
 #include <sundials/sundials_context.h>
@@ -15,10 +20,11 @@
 
 namespace ermcsi {
 
-/// A SUNMatrix (SUNMATRIX_CUSTOM) holding an n x n column-major Eigen matrix.
+/// A SUNMatrix (SUNMATRIX_CUSTOM) holding an n x n matrix as scale·J + shift·I.
 SUNMatrix make_eigen_matrix(int n, SUNContext ctx);
-/// Column-major data of a matrix made by make_eigen_matrix.
-double* eigen_matrix_data(SUNMatrix A);
+/// Column-major storage of J for a Jacobian routine to fill completely; resets the matrix to
+/// M = J (scale 1, shift 0).
+double* eigen_matrix_jacobian_storage(SUNMatrix A);
 
 /// split = n: plain LU. split < n: Schur complement; `blocks` are the sizes of the diagonal
 /// blocks of M22 in order (summing to n − split).

@@ -16,6 +16,7 @@
 #include "ermcsi/design/compensator.h"
 #include "sim/closed_loop.h"
 #include "sim/eigen_linear_solver.h"
+#include "sim/fast_serial_vector.h"
 
 namespace ermcsi {
 
@@ -92,7 +93,8 @@ int eigen_jac_fn(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Ve
                  N_Vector) {
   auto* run = static_cast<ClosedLoopRun*>(data);
   const int n = run->model->ny;
-  run->jacobian(t, N_VGetArrayPointer(y), Eigen::Map<Eigen::MatrixXd>(eigen_matrix_data(J), n, n));
+  run->jacobian(t, N_VGetArrayPointer(y),
+               Eigen::Map<Eigen::MatrixXd>(eigen_matrix_jacobian_storage(J), n, n));
   return 0;
 }
 
@@ -118,6 +120,8 @@ Status integrate(const ClosedLoopModel& model, const SimulatorOptions& opt,
   s.tmp = N_VNew_Serial(ny, s.ctx);
   s.atol = N_VNew_Serial(ny, s.ctx);
   if (!s.y || !s.tmp || !s.atol) return numerical_failure("simulator: out of memory");
+  // CVODE clones y for all its internal vectors, so they inherit the compiled kernels.
+  for (N_Vector v : {s.y, s.tmp, s.atol}) install_fast_serial_ops(v);
   double* y = N_VGetArrayPointer(s.y);
   model.initial_state(y);
   const std::vector<double> atol = model.absolute_tolerances(opt);
@@ -187,8 +191,8 @@ Status integrate(const ClosedLoopModel& model, const SimulatorOptions& opt,
     const double a = t, b = bps[seg];
     if (!(b > a)) continue;
     run.begin_segment(a, b, y);
+    acc.begin_segment(run, a, y);
     if (seg == 0) {
-      acc.start(run, y);
       if (out.next == 0) {
         emit_grid(0.0, y);
         out.next = 1;
@@ -205,16 +209,7 @@ Status integrate(const ClosedLoopModel& model, const SimulatorOptions& opt,
         return numerical_failure(fmt::format(
             "simulation diverged at t = {:.9g} s: CVODE error {} ({})", t, flag, s.last_error));
       ++total_steps;
-      // Stage values of the last step for the metric quadrature (2-point Gauss on the interpolant).
-      double hlast = 0.0;
-      CVodeGetLastStep(s.cvode, &hlast);
-      const double t0 = t - hlast;
-      for (double g : {0.5 - 0.5 / std::sqrt(3.0), 0.5 + 0.5 / std::sqrt(3.0)}) {
-        const double tg = t0 + g * hlast;
-        CVodeGetDky(s.cvode, tg, 0, vtmp);
-        acc.quadrature(run, tg, N_VGetArrayPointer(vtmp), 0.5 * hlast);
-      }
-      // Grid samples inside (t0, t]: interpolated.
+      // Grid samples inside the step: interpolated.
       while (out.next < out.count && out.time(out.next) <= t + 1e-12 * std::max(1.0, t)) {
         const double tk = std::min(out.time(out.next), t);
         CVodeGetDky(s.cvode, tk, 0, vtmp);
@@ -372,9 +367,10 @@ std::string SimulationResult::FullReport() const {
         metrics.kp_norm_final, metrics.kp_norm_max, metrics.kf_norm_final, metrics.kf_norm_max,
         metrics.kf_integrator_norm_final, metrics.kf_norm_slope_last_third);
   s += fmt::format(
-      "  solver: {} steps, {} RHS evaluations, {} Jacobians, {} restarts, {:.3f} s wall\n",
-      solver.steps, solver.rhs_evaluations, solver.jacobian_evaluations, solver.restarts,
-      solver.wall_seconds);
+      "  solver: {} steps, {} RHS evaluations, {} Jacobians, {} linear-solver setups, {} error-test "
+      "and {} nonlinear failures, {} restarts, {:.3f} s wall\n",
+      solver.steps, solver.rhs_evaluations, solver.jacobian_evaluations, solver.linear_setups,
+      solver.error_test_failures, solver.nonlinear_failures, solver.restarts, solver.wall_seconds);
   return s;
 }
 

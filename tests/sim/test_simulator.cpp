@@ -145,3 +145,48 @@ TEST_CASE("linear solvers and Jacobians agree", "[sim][simulator]") {
   CHECK(max_theta_diff(*schur, *stock) < 1e-6);
   CHECK(max_theta_diff(*schur, *fd) < 1e-6);
 }
+
+TEST_CASE("integral metrics equal an independent quadrature of the closed-form error",
+          "[sim][simulator][metrics]") {
+  // Gravity off and zero PID gains: the arm stays at θ = 0 (no torque), so e = θ̄ − θ = θ̄ is the
+  // closed-form reference response and IAE, ISE, ITAE have an exact value, computed here by
+  // 8-point Gauss–Legendre on 0.5 ms panels that never straddle a reference edge (error ~1e-15).
+  Scenario sc = short_scenario("paper-normal", 2.0);
+  sc.arm.gravity = 0.0;
+  ControllerSpec pid = ControllerSpec::paper(ControllerKind::kPid);
+  pid.kp = pid.ki = pid.kd = {0.0, 0.0};
+  auto r = simulate(sc, pid, SimulatorOptions());
+  REQUIRE(r.ok());
+  const double w = 4.0 / 0.3;
+  const auto step = [w](double t) { return t <= 0 ? 0.0 : 1.0 - (1.0 + w * t) * std::exp(-w * t); };
+  const auto e1 = [&](double t) { return step(t) - step(t - 1.0) + step(t - 2.0); };
+  const auto e2 = [&](double t) { return step(t - 0.5) - step(t - 1.5); };
+  static const double x[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                              -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                              0.7966664774136267,  0.9602898564975363};
+  static const double wt[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                               0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                               0.2223810344533745, 0.1012285362903763};
+  double iae[2] = {0, 0}, ise[2] = {0, 0}, itae[2] = {0, 0};
+  const double panel = 5e-4;
+  for (int p = 0; p < 4000; ++p)
+    for (int k = 0; k < 8; ++k) {
+      const double t = (p + 0.5 + 0.5 * x[k]) * panel, q = 0.5 * panel * wt[k];
+      const double e[2] = {e1(t), e2(t)};
+      for (int i = 0; i < 2; ++i) {
+        iae[i] += q * std::abs(e[i]);
+        ise[i] += q * e[i] * e[i];
+        itae[i] += q * t * std::abs(e[i]);
+      }
+    }
+  for (int i = 0; i < 2; ++i) {
+    INFO("joint " << i + 1 << ": IAE " << r->metrics.iae[i] << " vs " << iae[i]);
+    // θ̄ itself is within 1e-7 rad (the closed-form test above), so over 2 s the integrals
+    // agree to 2e-7 absolute; the quadrature rule adds far less.
+    CHECK(std::abs(r->metrics.iae[static_cast<size_t>(i)] - iae[i]) < 2e-7);
+    CHECK(std::abs(r->metrics.ise[static_cast<size_t>(i)] - ise[i]) < 2e-7);
+    CHECK(std::abs(r->metrics.itae[static_cast<size_t>(i)] - itae[i]) < 4e-7);
+    CHECK(r->metrics.control_effort[static_cast<size_t>(i)] == 0.0);
+  }
+  CHECK(std::abs(r->trajectory.theta.back()(0)) == 0.0);
+}

@@ -7,7 +7,10 @@
 
 namespace ermcsi {
 
-/// Per joint vectors have m entries. All integrals are over [0, duration].
+/// Per joint vectors have m entries. All integrals are over [0, duration], taken on the
+/// integrator's accepted steps (IAE, ISE, ITAE fourth-order accurate, effort and saturated time
+/// second order; see MetricsAccumulator); peaks and maxima are over the accepted steps, the gain
+/// norms over the 1 ms output grid.
 struct Metrics {
   std::vector<double> iae;   ///< ∫|θ̄_i − θ_i| dt, rad s
   std::vector<double> ise;   ///< ∫(θ̄_i − θ_i)² dt, rad² s
