@@ -9,12 +9,22 @@
 // so that every result is bit-for-bit the one the library would compute; only the code generation
 // differs. tests/sim/test_fast_serial_vector.cpp checks that equality on random vectors.
 
+// The element-wise loops also get an AVX2 clone, picked at load time by the CPU (GCC function
+// multi-versioning): element-wise arithmetic is the same in any vector width, and without an
+// "fma" target no multiply-add is fused, so the results stay bit-identical.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define ERMCSI_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define ERMCSI_VECTOR_CLONES
+#endif
+
 namespace ermcsi {
 namespace {
 
 inline sunindextype len(N_Vector v) { return NV_LENGTH_S(v); }
 inline double* dat(N_Vector v) { return NV_DATA_S(v); }
 
+ERMCSI_VECTOR_CLONES
 void axpy(double a, const double* x, double* y, sunindextype n) {
   if (a == 1.0) {
     for (sunindextype i = 0; i < n; ++i) y[i] += x[i];
@@ -26,6 +36,7 @@ void axpy(double a, const double* x, double* y, sunindextype n) {
 }
 
 // z = a x + b y on raw arrays, with the special cases of N_VLinearSum_Serial.
+ERMCSI_VECTOR_CLONES
 void linear_sum(double a, const double* x, double b, const double* y, double* z,
                 sunindextype n) {
   if (b == 1.0 && z == y) return axpy(a, x, z, n);
@@ -66,6 +77,7 @@ void linear_sum(double a, const double* x, double b, const double* y, double* z,
   for (sunindextype i = 0; i < n; ++i) z[i] = (a * x[i]) + (b * y[i]);
 }
 
+ERMCSI_VECTOR_CLONES
 void scale(double c, const double* x, double* z, sunindextype n) {
   if (z == x) {
     for (sunindextype i = 0; i < n; ++i) z[i] *= c;
@@ -99,6 +111,7 @@ double wsqrsum_mask(const double* x, const double* w, const double* id, sunindex
 
 // z = Σ c_i X_i with the in-place cases of N_VLinearCombination_Serial: term by term, each a
 // vectorisable sweep over the elements.
+ERMCSI_VECTOR_CLONES
 void linear_combination(int nvec, const double* c, const double* const* X, double* z,
                         sunindextype n) {
   if (nvec == 1) return scale(c[0], X[0], z, n);
@@ -270,6 +283,7 @@ int op_linear_combination(int nvec, double* c, N_Vector* X, N_Vector z) {
   return 0;
 }
 
+ERMCSI_VECTOR_CLONES
 int op_scale_add_multi(int nvec, double* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
   if (nvec < 1) return -1;
   const sunindextype n = len(x);
