@@ -1,6 +1,7 @@
 // Speed of the closed-loop simulator (issue 4, "Speed"): the 20 s paper-normal type-2 run at the
 // default tolerances with each linear solver, and its θ error against a converged run (rtol and
-// every atol 100x tighter). Reported as counters: steps, RHS evaluations, error_rad.
+// every atol 100x tighter). Reported as counters: steps, RHS evaluations, error_rad, µs per step,
+// and the speed-up over the 6.0 s (5.6–6.5 s) that SciPy's LSODA needs for the same run.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -32,6 +33,7 @@ void run(benchmark::State& state, LinearSolverKind ls, ControllerKind kind, cons
   o.linear_solver = ls;
   const Scenario sc = *builtin_scenario(scenario);
   SimulationResult last;
+  double best = 1e300;
   for (auto _ : state) {
     auto r = simulate(sc, ControllerSpec::paper(kind), o);
     if (!r.ok()) {
@@ -39,7 +41,11 @@ void run(benchmark::State& state, LinearSolverKind ls, ControllerKind kind, cons
       return;
     }
     last = *r;
+    best = std::min(best, r->solver.wall_seconds);
   }
+  state.counters["best_s"] = best;
+  state.counters["us_per_step"] = 1e6 * best / static_cast<double>(last.solver.steps);
+  state.counters["x_lsoda"] = 6.0 / best;
   state.counters["steps"] = static_cast<double>(last.solver.steps);
   state.counters["rhs_evals"] = static_cast<double>(last.solver.rhs_evaluations);
   state.counters["jac_evals"] = static_cast<double>(last.solver.jacobian_evaluations);

@@ -9,11 +9,34 @@ endif()
 
 # One test executable per stage: tests/<stage>/*.cpp linked against that stage only, so a stage's
 # tests build even while a later stage is broken. CLI end-to-end tests live in tests/cli.
+# catch_discover_tests passes test names through CMake lists: a ';' or an unbalanced '[' in a
+# name silently merges the following tests into one entry that runs nothing. Refuse such names.
+function(ermcsi_check_test_names sources)
+  foreach(src IN LISTS sources)
+    file(READ ${src} content)
+    if(content MATCHES "TEST_CASE\\(\"[^\"]*;")
+      message(FATAL_ERROR "${src}: a test name contains ';' (ctest would merge tests)")
+    endif()
+    file(STRINGS ${src} lines REGEX "TEST_CASE\\(\"")
+    foreach(line IN LISTS lines)
+      string(REGEX MATCH "TEST_CASE\\(\"[^\"]*" name "${line}")
+      string(REGEX REPLACE "[^[]" "" open "${name}")
+      string(REGEX REPLACE "[^]]" "" close "${name}")
+      string(LENGTH "${open}" n_open)
+      string(LENGTH "${close}" n_close)
+      if(NOT n_open EQUAL n_close)
+        message(FATAL_ERROR "${src}: test name with unbalanced '[' (ctest would merge tests): ${name}")
+      endif()
+    endforeach()
+  endforeach()
+endfunction()
+
 function(ermcsi_stage_tests stage)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
   if(NOT sources)
     return()
   endif()
+  ermcsi_check_test_names("${sources}")
   add_executable(test_${stage} ${sources})
   target_link_libraries(test_${stage} PRIVATE ermcsi_${stage} Catch2::Catch2WithMain)
   # src/ too: some tests check internal kernels (the N_Vector and linear-solver back ends).

@@ -25,7 +25,8 @@ struct SimFlags {
          rtol = 0, sample_rate = 0, max_wall = 0;
   unsigned long long seed = 1;
   int threads = 2;
-  bool check = false, json = false, anti_windup = false, no_convergence = false;
+  bool check = false, check_sensitivity = false, json = false, anti_windup = false,
+       no_convergence = false;
 };
 
 Status apply_flags(const SimFlags& f, const CLI::App& sub, SimulationConfig* c) {
@@ -64,6 +65,7 @@ Status apply_flags(const SimFlags& f, const CLI::App& sub, SimulationConfig* c) 
   if (sub.count("--sample-rate")) c->simulator.sample_rate = f.sample_rate;
   if (sub.count("--max-wall-seconds")) c->simulator.max_wall_seconds = f.max_wall;
   if (f.check) c->simulator.check_convergence = true;
+  if (f.check_sensitivity) c->simulator.check_sensitivity = true;
   // Validate everything before any work (the kinds' unused fields are still checked for NaN).
   ERMCSI_RETURN_IF_ERROR(c->scenario.Validate());
   ERMCSI_RETURN_IF_ERROR(c->controller.Validate(c->scenario.dof()));
@@ -150,6 +152,8 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
   sub->add_option("--max-wall-seconds", f->max_wall, "wall-time limit in s (0 = none)");
   sub->add_flag("--check-convergence", f->check,
                 "rerun 100x tighter and report the largest θ difference");
+  sub->add_flag("--check-sensitivity", f->check_sensitivity,
+                "rerun with θ1(0) moved by 1e-10 rad and report the largest θ difference");
   sub->add_flag("--json", f->json, "print metrics and solver statistics as JSON");
   sub->add_option("--csv", f->csv, "write the 1 ms time series as CSV");
   sub->add_option("--report", f->report, "write a Markdown report with SVG plots");

@@ -103,13 +103,15 @@ std::vector<std::string> metric_row(const std::string& name, const SimulationRes
           m.has_gains ? fmt_sig(m.kf_norm_final, 3) : "n/a",
           m.has_gains ? fmt_sig(m.kf_norm_slope_last_third, 3) : "n/a",
           r.convergence_error >= 0.0 ? fmt_sig(r.convergence_error, 2) : "not checked",
+          r.sensitivity_error >= 0.0 ? fmt_sig(r.sensitivity_error, 2) : "not checked",
           fmt::format("{} / {:.2f} s", r.solver.steps, r.solver.wall_seconds)};
 }
 
 const std::vector<std::string> kMetricHeader = {
     "run", "IAE (rad s)", "ISE (rad² s)", "ITAE (rad s²)", "max |θ̄−θ| (rad)", "θ1 sink (rad)",
     "peak commanded u (N m)", "saturated fraction", "effort ∫u² (N² m² s)", "‖K_F‖ final",
-    "‖K_F‖ slope, last third (1/s)", "convergence error (rad)", "steps / wall"};
+    "‖K_F‖ slope, last third (1/s)", "convergence error (rad)",
+    "sensitivity error (rad)", "steps / wall"};
 
 }  // namespace
 
@@ -139,6 +141,7 @@ nlohmann::json simulation_json(const SimulationResult& r) {
                  {"restarts", r.solver.restarts},
                  {"wall_seconds", json_number(r.solver.wall_seconds)}};
   if (r.convergence_error >= 0.0) j["solver"]["convergence_error"] = json_number(r.convergence_error);
+  if (r.sensitivity_error >= 0.0) j["solver"]["sensitivity_error"] = json_number(r.sensitivity_error);
   return j;
 }
 
@@ -234,9 +237,11 @@ std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& p
       "C_E of eq. (20) with d = 1, square-wave references (2 s period, 0.5 rad amplitude about "
       "0.5 rad, joint 2 delayed 0.5 s), arm at rest at θ = 0. CVODE BDF with rtol {}, atol θ {} "
       "rad, θ̇ {} rad/s, x_FE {}, gains {}. Each run's convergence error is the largest θ "
-      "difference against a rerun with every tolerance 100x tighter. Total wall time {:.1f} s.\n\n",
+      "difference against a rerun with every tolerance 100x tighter; its sensitivity error the largest "
+      "θ difference against a rerun at the same tolerances with θ1(0) = {} rad. Total wall time "
+      "{:.1f} s.\n\n",
       fmt_sig(o.rtol), fmt_sig(o.atol_angle), fmt_sig(o.atol_velocity), fmt_sig(o.atol_error_state),
-      fmt_sig(o.atol_gain), paper.wall_seconds);
+      fmt_sig(o.atol_gain), fmt_sig(o.sensitivity_perturbation), paper.wall_seconds);
   md += "The PID gains are ours (the paper does not give its \"best tuned\" gains): kp = (600, 80) "
         "N m/rad, ki = (1500, 200) N m/(rad s), kd = (40, 5) N m s/rad on θ̄ − θ, the same under "
         "strict limits with conditional-integration anti-windup.\n\n";
@@ -254,19 +259,31 @@ std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& p
     rows.push_back(metric_row(r.id + " (" + r.figure + ")", r.result));
   }
   md += markdown_table(kMetricHeader, rows);
-  std::string loose;
-  for (const PaperRun& r : paper.runs)
-    if (r.error.empty() && r.result.convergence_error > 1e-6)
-      loose += fmt::format("{}{} ({} rad)", loose.empty() ? "" : ", ", r.id,
-                           fmt_sig(r.result.convergence_error, 2));
+  // A run whose tolerance change and whose 1e-10 rad change of θ1(0) move θ by similar amounts is
+  // limited by its dynamics (sensitive dependence), not by the solver.
+  std::string loose, sensitive;
+  for (const PaperRun& r : paper.runs) {
+    if (!r.error.empty() || !(r.result.convergence_error > 1e-6)) continue;
+    const double c = r.result.convergence_error, s = r.result.sensitivity_error;
+    std::string& list = (s >= 0.1 * c) ? sensitive : loose;
+    list += fmt::format("{}{} ({} rad{})", list.empty() ? "" : ", ", r.id, fmt_sig(c, 2),
+                        s >= 0.0 ? ", sensitivity " + fmt_sig(s, 2) + " rad" : "");
+  }
   if (!loose.empty())
     md += fmt::format(
         "\n**Numerical accuracy.** These runs changed by more than 1e-6 rad when every tolerance "
         "was made 100x tighter, so their trajectories are not converged at the default tolerances "
-        "and their metrics carry that uncertainty: {}. Saturated, chattering (strict limits) and "
-        "noisy runs are the sensitive ones; the qualitative findings above do not depend on "
-        "differences of this size unless stated.\n",
+        "and their metrics carry that uncertainty: {}.\n",
         loose);
+  if (!sensitive.empty())
+    md += fmt::format(
+        "\n**Sensitive dynamics.** These runs changed by more than 1e-6 rad when every tolerance "
+        "was made 100x tighter, and by a similar amount when θ1(0) was moved by {} rad at the "
+        "default tolerances: {}. Their closed loop amplifies rounding-sized perturbations (a "
+        "tolerance change is one), so no tolerance makes the trajectory converge; each run is "
+        "reproducible bit for bit from its inputs, but its curves and metrics are meaningful only "
+        "to about that size, and a claim must not rest on smaller differences.\n",
+        fmt_sig(paper.options.sensitivity_perturbation), sensitive);
   md += "\n## Runs and figures\n\n";
   for (const PaperRun& r : paper.runs) {
     md += fmt::format("### {} — {}\n\n{}; scenario `{}`.\n\n", r.figure, r.id, r.description,

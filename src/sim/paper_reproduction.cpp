@@ -53,6 +53,7 @@ Expected<PaperReproduction> reproduce_paper(const PaperReproductionOptions& opti
   const auto start = std::chrono::steady_clock::now();
   PaperReproduction out;
   out.options.check_convergence = options.check_convergence;
+  out.options.check_sensitivity = options.check_convergence;
   std::vector<PaperRun>& runs = out.runs;
   runs.push_back(make_run("fig5-pid", "Fig. 5(a)", "paper-normal", ControllerKind::kPid,
                           "PID (our gains), normal limits 30/11 N m"));

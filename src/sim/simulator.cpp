@@ -37,6 +37,8 @@ Status SimulatorOptions::Validate() const {
   ERMCSI_RETURN_IF_ERROR(require_in_range("residual_interval", residual_interval, 0.0, 1e9));
   ERMCSI_RETURN_IF_ERROR(
       require_in_range("convergence_factor", convergence_factor, 1.0, 1e6, true, false));
+  ERMCSI_RETURN_IF_ERROR(require_in_range("sensitivity_perturbation", sensitivity_perturbation,
+                                          0.0, 1e-3, true, false));
   if (check_convergence && rtol / convergence_factor < 1e-15)
     return invalid_input(fmt::format(
         "rtol: {} / convergence factor {} = {} is below 1e-15, too tight for double precision",
@@ -307,19 +309,38 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
   result.scenario = scenario.name;
   result.controller = to_string(controller.kind);
   std::vector<double> grid;
-  ERMCSI_RETURN_IF_ERROR(
-      integrate(*model, options, &result, options.check_convergence ? &grid : nullptr));
+  const bool need_grid = options.check_convergence || options.check_sensitivity;
+  ERMCSI_RETURN_IF_ERROR(integrate(*model, options, &result, need_grid ? &grid : nullptr));
+  const auto max_difference = [&grid](const std::vector<double>& other) {
+    double err = 0.0;
+    for (size_t i = 0; i < std::min(grid.size(), other.size()); ++i)
+      err = std::max(err, std::abs(grid[i] - other[i]));
+    return err;
+  };
+  SimulatorOptions probe = options;  // the reruns record nothing but the θ grid
+  probe.record_trajectory = false;
+  probe.residual_interval = 0.0;
+  probe.check_convergence = probe.check_sensitivity = false;
+  if (options.check_sensitivity) {
+    ClosedLoopModel moved = *model;
+    moved.theta0[0] += options.sensitivity_perturbation;
+    SimulationResult other;
+    std::vector<double> grid_moved;
+    const Status st = integrate(moved, probe, &other, &grid_moved);
+    if (!st.ok())
+      return Error{st.code(), "sensitivity check (theta1(0) + " +
+                                  format_number(options.sensitivity_perturbation) +
+                                  " rad): " + st.message()};
+    result.sensitivity_error = max_difference(grid_moved);
+  }
   if (options.check_convergence) {
-    SimulatorOptions tight = options;
+    SimulatorOptions tight = probe;
     const double f = options.convergence_factor;
     tight.rtol /= f;
     tight.atol_angle /= f;
     tight.atol_velocity /= f;
     tight.atol_error_state /= f;
     tight.atol_gain /= f;
-    tight.record_trajectory = false;
-    tight.residual_interval = 0.0;
-    tight.check_convergence = false;
     if (tight.max_wall_seconds > 0.0) tight.max_wall_seconds *= 20.0;
     SimulationResult fine;
     std::vector<double> grid_fine;
@@ -327,10 +348,7 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
     if (!st.ok())
       return Error{st.code(), "convergence check (tolerances / " + format_number(f) +
                                   "): " + st.message()};
-    double err = 0.0;
-    for (size_t i = 0; i < std::min(grid.size(), grid_fine.size()); ++i)
-      err = std::max(err, std::abs(grid[i] - grid_fine[i]));
-    result.convergence_error = err;
+    result.convergence_error = max_difference(grid_fine);
     result.convergence_solver = fine.solver;
   }
   return result;
@@ -343,6 +361,7 @@ std::string SimulationResult::BriefReport() const {
   s += fmt::format("theta1 sink {:.4g} rad, {} steps, {:.3g} s", metrics.max_sink_theta1,
                    solver.steps, solver.wall_seconds);
   if (convergence_error >= 0.0) s += fmt::format(", convergence error {:.3g} rad", convergence_error);
+  if (sensitivity_error >= 0.0) s += fmt::format(", sensitivity {:.3g} rad", sensitivity_error);
   return s;
 }
 

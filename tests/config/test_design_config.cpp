@@ -54,7 +54,7 @@ TEST_CASE("matrix files are resolved relative to the config file", "[config][des
   CHECK((*o->model.abar)(1, 0) == -4.0);
 }
 
-TEST_CASE("a later layer overrides the file; zeta alone keeps the model", "[config][design]") {
+TEST_CASE("a later layer overrides the file, and zeta alone keeps the model", "[config][design]") {
   auto o = load_design_config(write_temp("base.toml", "[design]\nsettling_time = 0.5\nzeta = 0.7\n"));
   REQUIRE(o.ok());
   DesignOverrides flags;

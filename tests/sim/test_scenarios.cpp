@@ -95,7 +95,7 @@ TEST_CASE("residual samples are θ̄ − θ on the requested grid", "[sim][simul
     }
 }
 
-TEST_CASE("sampled-data mode: 10 kHz PID is close to the continuous PID; bad rates refused",
+TEST_CASE("sampled-data mode: 10 kHz PID is close to the continuous PID and bad rates are refused",
           "[sim][simulator]") {
   Scenario sc = cut("paper-normal", 0.5);
   const ControllerSpec pid = ControllerSpec::paper(ControllerKind::kPid);

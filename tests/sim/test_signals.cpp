@@ -8,7 +8,7 @@
 
 using namespace ermcsi;
 
-TEST_CASE("paper reference: r1 = 1 on [0,1) mod 2, r2(t) = r1(t - 0.5), r2 = 0 before 0.5",
+TEST_CASE("paper reference: r1 = 1 while t mod 2 < 1, r2(t) = r1(t - 0.5), r2 = 0 before 0.5",
           "[sim][reference]") {
   const ReferenceSignal r = ReferenceSignal::paper();
   REQUIRE(r.Validate(2).ok());

@@ -336,7 +336,7 @@ TEST_CASE("exact SISO SPR of the paper's joint triple {A_i, b0, C_E,i}", "[verif
   CHECK(check_siso_spr(*make_transfer_function({1, 2}, {1, 1}))->spr);
 }
 
-TEST_CASE("lightly damped is not undamped; extreme scales are exact or refused", "[verify][passivity]") {
+TEST_CASE("lightly damped is not undamped, and extreme scales are exact or refused", "[verify][passivity]") {
   // (s² + 1)/(s² + 1e-9 s + 1): the poles are off the axis, so G is a smooth function:
   // Re[N D̄] = (1 − x)² >= 0, 0 at ω = 1 (G(j) = 0): ν* = 0 exactly there; 1/G = 1 +
   // 1e-9 s/(s² + 1) has Re = 1: ρ* = 1.

@@ -68,6 +68,12 @@ struct SimulatorOptions {
   /// on the output grid (SimulationResult::convergence_error).
   bool check_convergence = false;
   double convergence_factor = 100.0;  ///< (1, 1e6]
+  /// Rerun at the same tolerances with θ_1(0) moved by sensitivity_perturbation and report the
+  /// largest θ difference (SimulationResult::sensitivity_error). A convergence error that no
+  /// tolerance removes but that a perturbation far below it reproduces is a property of the
+  /// dynamics (sensitive dependence on rounding-sized perturbations), not of the solver.
+  bool check_sensitivity = false;
+  double sensitivity_perturbation = 1e-10;  ///< rad, (0, 1e-3]
 
   Status Validate() const;
 };
@@ -94,6 +100,9 @@ struct SimulationResult {
   /// Largest |θ − θ_tight| over the output grid when check_convergence, rad; negative otherwise.
   double convergence_error = -1.0;
   SolverStats convergence_solver;  ///< the tighter run's statistics
+  /// Largest |θ − θ_perturbed| over the output grid when check_sensitivity, rad; negative
+  /// otherwise.
+  double sensitivity_error = -1.0;
 
   std::string BriefReport() const;
   std::string FullReport() const;
