@@ -10,6 +10,7 @@
 #include "cli_common.h"
 #include "ermcsi/config/tuning_config.h"
 #include "ermcsi/core/checks.h"
+#include "ermcsi/core/limits.h"
 #include "ermcsi/core/file_io.h"
 #include "ermcsi/core/interrupt.h"
 #include "ermcsi/report/tuning_report.h"
@@ -116,7 +117,8 @@ Status apply_flags(const RunFlags& f, const CLI::App& sub, TuningConfig* c) {
     o.refine = *a;
   }
   if (sub.count("--max-evals")) {
-    ERMCSI_RETURN_IF_ERROR(require_int_in_range("--max-evals", f.max_evals, 2, 10'000'000));
+    ERMCSI_RETURN_IF_ERROR(limits::require_int_within_limit(
+        "--max-evals", f.max_evals, 2, limits::kMaxEvaluations, "kMaxEvaluations"));
     o.max_evals = f.max_evals;
   }
   if (sub.count("--max-time")) {
@@ -125,7 +127,8 @@ Status apply_flags(const RunFlags& f, const CLI::App& sub, TuningConfig* c) {
   }
   if (sub.count("--seed")) o.seed = f.seed;
   if (sub.count("--threads")) {
-    ERMCSI_RETURN_IF_ERROR(require_int_in_range("--threads", f.threads, 1, 256));
+    ERMCSI_RETURN_IF_ERROR(limits::require_int_within_limit("--threads", f.threads, 1,
+                                                            limits::kMaxThreads, "kMaxThreads"));
     o.threads = f.threads;
   }
   if (sub.count("--checkpoint")) o.checkpoint_path = f.checkpoint;

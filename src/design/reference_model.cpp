@@ -7,6 +7,7 @@
 #include <complex>
 
 #include "ermcsi/core/checks.h"
+#include "ermcsi/core/limits.h"
 
 namespace ermcsi {
 namespace {
@@ -50,8 +51,10 @@ std::string format_complex(std::complex<double> z) {
 }  // namespace
 
 Status ReferenceModelOptions::Validate() const {
-  ERMCSI_RETURN_IF_ERROR(require_int_in_range("dof", dof, 1, 64));
-  ERMCSI_RETURN_IF_ERROR(require_int_in_range("order", order, 1, 16));
+  ERMCSI_RETURN_IF_ERROR(
+      limits::require_int_within_limit("dof", dof, 1, limits::kMaxDof, "kMaxDof"));
+  ERMCSI_RETURN_IF_ERROR(limits::require_int_within_limit("order", order, 1,
+                                                          limits::kMaxModelOrder, "kMaxModelOrder"));
   const Eigen::Index mn = static_cast<Eigen::Index>(dof) * order;
   if (abar) {
     if (abar->rows() != mn || abar->cols() != mn)

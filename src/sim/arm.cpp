@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ermcsi/core/checks.h"
+#include "ermcsi/core/limits.h"
 
 namespace ermcsi {
 namespace {
@@ -29,9 +30,10 @@ Status check_list(const std::string& field, const std::vector<double>& v, size_t
 
 Status ArmParameters::Validate() const {
   const size_t n = length.size();
-  if (n < 1 || n > 16)
-    return invalid_input(
-        fmt::format("arm.length: {} links is outside the allowed range [1, 16]", n));
+  if (n < 1 || n > static_cast<size_t>(limits::kMaxLinks))
+    return invalid_input(fmt::format("arm.length: {} links is outside the allowed range [1, {}]{}",
+                                     n, limits::kMaxLinks,
+                                     n < 1 ? "" : limits::raise_hint("kMaxLinks")));
   ERMCSI_RETURN_IF_ERROR(check_list("arm.length", length, n, true));
   ERMCSI_RETURN_IF_ERROR(check_list("arm.com", com, n, false));
   ERMCSI_RETURN_IF_ERROR(check_list("arm.mass", mass, n, true));

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ermcsi/core/checks.h"
+#include "ermcsi/core/limits.h"
 
 namespace ermcsi {
 
@@ -65,7 +66,7 @@ Status ControllerSpec::Validate(int dof) const {
 
 namespace {
 
-constexpr int kMaxDim = 64;
+constexpr int kMaxDim = 2 * static_cast<int>(limits::kMaxDof);
 using VecS = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDim, 1>;
 
 enum class Source { kXpe, kXi, kXmeas, kR };

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "ermcsi/core/checks.h"
+#include "ermcsi/core/limits.h"
 
 namespace ermcsi {
 namespace {
@@ -56,10 +57,11 @@ Expected<NoiseSequence> NoiseSequence::create(const NoiseOptions& options, int d
   s.hold_ = options.hold;
   if (!s.enabled_) return s;
   const double count = std::floor(duration / options.hold) + 2.0;
-  if (count > 1e8)
+  if (count > limits::kMaxSamples)
     return invalid_input(fmt::format(
-        "noise.hold: {} s gives {} samples over {} s; at most 1e8 are allowed",
-        format_number(options.hold), count, format_number(duration)));
+        "noise.hold: {} s gives {} samples over {} s; at most {} are allowed{}",
+        format_number(options.hold), count, format_number(duration),
+        format_number(limits::kMaxSamples), limits::raise_hint("kMaxSamples")));
   s.count_ = static_cast<long>(count);
   s.pos_.assign(static_cast<size_t>(dof * s.count_), 0.0);
   s.vel_.assign(static_cast<size_t>(dof * s.count_), 0.0);

@@ -9,11 +9,13 @@
 #include <thread>
 
 #include "ermcsi/core/checks.h"
+#include "ermcsi/core/limits.h"
 
 namespace ermcsi {
 
 Status PaperReproductionOptions::Validate() const {
-  return require_int_in_range("threads", threads, 1, 64);
+  return limits::require_int_within_limit("threads", threads, 1, limits::kMaxThreads,
+                                          "kMaxThreads");
 }
 
 const PaperRun* PaperReproduction::find(const std::string& id) const {

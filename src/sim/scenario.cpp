@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "ermcsi/core/checks.h"
+#include "ermcsi/core/limits.h"
 
 namespace ermcsi {
 
@@ -17,7 +18,11 @@ Status Scenario::Validate() const {
         require_greater(fmt::format("torque_limits[{}]", i + 1), torque_limits[i], 0.0));
   ERMCSI_RETURN_IF_ERROR(require_greater("settling_time", settling_time, 0.0));
   ERMCSI_RETURN_IF_ERROR(require_greater("zeta", zeta, 0.0));
-  ERMCSI_RETURN_IF_ERROR(require_in_range("duration", duration, 0.0, 1e6, true));
+  if (std::isfinite(duration) && duration > limits::kMaxDuration)
+    return invalid_input(fmt::format("duration: value {} s is outside the allowed range (0, {}]{}",
+                                     format_number(duration), format_number(limits::kMaxDuration),
+                                     limits::raise_hint("kMaxDuration")));
+  ERMCSI_RETURN_IF_ERROR(require_in_range("duration", duration, 0.0, limits::kMaxDuration, true));
   ERMCSI_RETURN_IF_ERROR(reference.Validate(m));
   ERMCSI_RETURN_IF_ERROR(noise.Validate());
   const auto check_initial = [m](const char* name, const std::vector<double>& v) -> Status {

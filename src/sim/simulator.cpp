@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "ermcsi/core/checks.h"
+#include "ermcsi/core/limits.h"
 #include "ermcsi/design/compensator.h"
 #include "sim/closed_loop.h"
 #include "sim/eigen_linear_solver.h"
@@ -297,10 +298,11 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
           "integer)",
           format_number(options.sample_rate), format_number(scenario.duration),
           format_number(samples)));
-    if (samples > 1e8)
-      return invalid_input(fmt::format(
-          "sample_rate: {} Hz gives {} samples; at most 1e8 are allowed",
-          format_number(options.sample_rate), format_number(samples)));
+    if (samples > limits::kMaxSamples)
+      return invalid_input(fmt::format("sample_rate: {} Hz gives {} samples; at most {} are allowed{}",
+                                       format_number(options.sample_rate), format_number(samples),
+                                       format_number(limits::kMaxSamples),
+                                       limits::raise_hint("kMaxSamples")));
   }
   auto model = ClosedLoopModel::build(scenario, controller, options);
   if (!model) return model.error();

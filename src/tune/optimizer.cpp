@@ -13,6 +13,7 @@
 
 #include "ermcsi/core/checks.h"
 #include "ermcsi/core/interrupt.h"
+#include "ermcsi/core/limits.h"
 #include "ermcsi/core/progress.h"
 #include "ermcsi/tune/checkpoint.h"
 #include "ermcsi/tune/thread_pool.h"
@@ -94,7 +95,9 @@ std::string to_string(RefineMethod m) {
 }
 
 Status OptimizerOptions::Validate() const {
-  ERMCSI_RETURN_IF_ERROR(require_int_in_range("max_evals", max_evals, 2, 10'000'000));
+  ERMCSI_RETURN_IF_ERROR(limits::require_int_within_limit("max_evals", max_evals, 2,
+                                                          limits::kMaxEvaluations,
+                                                          "kMaxEvaluations"));
   ERMCSI_RETURN_IF_ERROR(require_in_range("global_fraction", global_fraction, 0.0, 1.0));
   ERMCSI_RETURN_IF_ERROR(require_in_range("local_fraction", local_fraction, 0.0, 1.0));
   if (global_fraction + local_fraction > 1.0 + 1e-12)
@@ -102,7 +105,8 @@ Status OptimizerOptions::Validate() const {
         "local_fraction: value {} is outside the allowed range [0, {}] (global + local <= 1)",
         format_number(local_fraction), format_number(1.0 - global_fraction)));
   ERMCSI_RETURN_IF_ERROR(require_in_range("max_time", max_time, 0.0, kInf, false, true));
-  ERMCSI_RETURN_IF_ERROR(require_int_in_range("threads", threads, 1, 256));
+  ERMCSI_RETURN_IF_ERROR(
+      limits::require_int_within_limit("threads", threads, 1, limits::kMaxThreads, "kMaxThreads"));
   ERMCSI_RETURN_IF_ERROR(require_in_range("local_xtol", local_xtol, 0.0, 1.0, true, true));
   ERMCSI_RETURN_IF_ERROR(
       require_in_range("local_initial_step", local_initial_step, 0.0, 1.0, true, false));

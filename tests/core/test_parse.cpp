@@ -2,6 +2,7 @@
 
 #include "ermcsi/core/checks.h"
 #include "ermcsi/core/file_io.h"
+#include "ermcsi/core/limits.h"
 #include "ermcsi/core/parse.h"
 
 using namespace ermcsi;
@@ -62,4 +63,20 @@ TEST_CASE("write_file_atomic replaces a file whole and refuses a bad directory",
   REQUIRE_FALSE(bad.ok());
   CHECK(bad.error().code == ErrorCode::kIoError);
   CHECK_FALSE(read_text_file(dir + "/missing").ok());
+}
+
+TEST_CASE("resource limits name the field, the range and how to raise the limit", "[core][limits]") {
+  using namespace ermcsi;
+  CHECK(limits::require_int_within_limit("dof", 64, 1, limits::kMaxDof, "kMaxDof").ok());
+  const Status above = limits::require_int_within_limit("dof", 65, 1, limits::kMaxDof, "kMaxDof");
+  REQUIRE(!above.ok());
+  CHECK(above.code() == ErrorCode::kInvalidInput);
+  CHECK(above.message().find("dof: value 65") != std::string::npos);
+  CHECK(above.message().find("[1, 64]") != std::string::npos);
+  CHECK(above.message().find("ermcsi::limits::kMaxDof in include/ermcsi/core/limits.h") !=
+        std::string::npos);
+  // Below the lower bound is an ordinary range error: no limit to raise.
+  const Status below = limits::require_int_within_limit("dof", 0, 1, limits::kMaxDof, "kMaxDof");
+  REQUIRE(!below.ok());
+  CHECK(below.message().find("limits") == std::string::npos);
 }
