@@ -105,3 +105,42 @@ TEST_CASE("ermcsi-tune run: tiny run with --json, report, checkpoint and --resum
   CHECK(k["best"]["d"].get<double>() == j["best"]["d"].get<double>());
   CHECK(k["best_cost"].get<double>() == j["best_cost"].get<double>());
 }
+
+TEST_CASE("ermcsi-tune run: Ctrl-C stops with exit 130, keeps the checkpoint and a partial "
+          "report, and --resume finishes the run", "[cli][tune]") {
+  const std::string dir = "/tmp/ermcsi-tune-run-cli/sigint";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::string big = kTiny;
+  big.replace(big.find("max_evals = 6"), 13, "max_evals = 80");
+  const std::string cfg = write_temp("big.toml", big);
+  const std::string ck = dir + "/ck.jsonl", md = dir + "/t.md";
+  // SIGINT once the checkpoint holds two evaluations (a state, not a time, so the test does not
+  // depend on machine speed); 120 s guard against a hang.
+  const std::string script =
+      "(" + run() + " --config " + cfg + " --checkpoint " + ck + " --report " + md +
+      " & pid=$!; n=0; while [ \"$(cat " + ck + " 2>/dev/null | wc -l)\" -lt 2 ] && [ $n -lt 1200 ]; "
+      "do sleep 0.1; n=$((n+1)); done; kill -INT $pid; wait $pid; echo $? > " + dir + "/rc)";
+  const auto r = run_command("sh -c '" + script + "'");
+  INFO(r.err);
+  CHECK(ermcsi_test::slurp(dir + "/rc") == "130\n");
+  REQUIRE(std::filesystem::exists(ck));
+  CHECK(std::filesystem::exists(md));  // the partial report
+  CHECK_THAT(ermcsi_test::slurp(md), Catch::Contains("nterrupted"));
+  std::ifstream in(ck);
+  long lines = 0;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) ++lines;
+  CHECK(lines >= 2);
+  CHECK(lines < 80);
+  // Nothing half-written next to the outputs.
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+  // Resume: the saved evaluations are replayed, the rest computed, and the run completes.
+  const auto b = run_command(run() + " --config " + cfg + " --checkpoint " + ck +
+                             " --resume --json --no-report");
+  INFO(b.err);
+  REQUIRE(b.exit_code == 0);
+  const auto k = nlohmann::json::parse(b.out);
+  CHECK(k["replayed"].get<long>() >= 2);
+}
