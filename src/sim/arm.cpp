@@ -54,71 +54,71 @@ Expected<PlanarArm> PlanarArm::create(const ArmParameters& params) {
   return arm;
 }
 
-// General N: the Lagrangian of point masses (centres of mass and the payload) plus link
-// rotational inertias. With absolute link angles φ_k = θ_1 + … + θ_k, the position of a point
-// on link k is p = Σ_j c_j e(φ_j), so its Jacobian column i is Σ_{j >= i} c_j e⊥(φ_j) and the
-// velocity-product acceleration (θ̈ = 0) is −Σ_j c_j φ̇_j² e(φ_j); then
-// M = Σ m Jᵀ J + Σ J_k J_ωkᵀ J_ωk, C θ̇ = Σ m Jᵀ (J̇ θ̇) (the J_ω are constant) and
-// g = Σ m g J_yᵀ. O(N²) per point, O(N³) overall: ample for N <= 16.
+// General N: the recursive Newton–Euler algorithm (RNEA) for a planar chain, the standard
+// inverse-dynamics recursion (Featherstone, "Rigid Body Dynamics Algorithms", ch. 5, reduced to
+// the plane). Forward pass, base to tip: link k turns at ω_k = Σ_{j<=k} θ̇_j with α_k = Σ θ̈_j;
+// its joint origin accelerates as a_{k+1} = a_k + α_k L_k⊥ − ω_k² L_k (L_k = l_k e(φ_k)), its
+// centre of mass as a_ck = a_k + α_k c_k⊥ − ω_k² c_k (c_k = r_k e(φ_k)); gravity enters as an
+// upward base acceleration g. Backward pass, tip to base: the force through joint k is
+// f_k = m_k a_ck + f_{k+1} (f_{N+1} = payload · a_{N+1}) and its torque
+// τ_k = J_k α_k + c_k × m_k a_ck + L_k × f_{k+1} + τ_{k+1}. Then g(θ) = ID(θ, 0, 0),
+// C θ̇ = ID(θ, θ̇, 0) without gravity, and column i of M = ID(θ, 0, e_i) without gravity
+// (N passes, O(N²)); tests/sim/test_arm.cpp checks all three against an independent Lagrangian.
 namespace {
 
-struct PointTerms {
-  Eigen::MatrixXd M;
-  Eigen::VectorXd h, g;
-};
+double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
-PointTerms general_terms(const ArmParameters& p, const Eigen::VectorXd& q,
-                         const Eigen::VectorXd* v, bool want_m) {
+// τ = ID(q, v, a) with gravity g (pass 0 to drop it); v, a may be null (= 0).
+Eigen::VectorXd rnea(const ArmParameters& p, const Eigen::VectorXd& q, const Eigen::VectorXd* v,
+                     const Eigen::VectorXd* a, double g) {
   const int n = p.dof();
-  Eigen::VectorXd phi(n), phid(n);
-  double acc = 0.0, accd = 0.0;
+  std::vector<double> cx(n), cy(n), lx(n), ly(n), acx(n), acy(n), alpha(n);
+  double phi = 0.0, w = 0.0, al = 0.0, ax = 0.0, ay = g;  // joint-origin acceleration
   for (int k = 0; k < n; ++k) {
-    acc += q(k);
-    phi(k) = acc;
-    if (v) accd += (*v)(k);
-    phid(k) = accd;
+    const size_t K = static_cast<size_t>(k);
+    phi += q(k);
+    if (v) w += (*v)(k);
+    if (a) al += (*a)(k);
+    alpha[K] = al;
+    const double c = std::cos(phi), s = std::sin(phi);
+    lx[K] = p.length[K] * c;
+    ly[K] = p.length[K] * s;
+    cx[K] = p.com[K] * c;
+    cy[K] = p.com[K] * s;
+    acx[K] = ax - al * cy[K] - w * w * cx[K];
+    acy[K] = ay + al * cx[K] - w * w * cy[K];
+    ax += -al * ly[K] - w * w * lx[K];
+    ay += al * lx[K] - w * w * ly[K];
   }
-  PointTerms out;
-  out.M = Eigen::MatrixXd::Zero(n, n);
-  out.h = Eigen::VectorXd::Zero(n);
-  out.g = Eigen::VectorXd::Zero(n);
-  // Point k in [0, n): centre of mass of link k; point n: the payload at the tip.
-  for (int k = 0; k <= n; ++k) {
-    const double mass = k < n ? p.mass[static_cast<size_t>(k)] : p.payload;
-    if (mass == 0.0 && k == n) continue;
-    const int last = k < n ? k : n - 1;  // the last link whose angle moves this point
-    std::vector<double> c(static_cast<size_t>(last) + 1);
-    for (int j = 0; j <= last; ++j)
-      c[static_cast<size_t>(j)] = (j < k || k == n) ? p.length[static_cast<size_t>(j)]
-                                                    : p.com[static_cast<size_t>(k)];
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(2, n);
-    for (int i = 0; i <= last; ++i)
-      for (int j = i; j <= last; ++j) {
-        J(0, i) -= c[static_cast<size_t>(j)] * std::sin(phi(j));
-        J(1, i) += c[static_cast<size_t>(j)] * std::cos(phi(j));
-      }
-    if (want_m) out.M.noalias() += mass * J.transpose() * J;
-    out.g += mass * p.gravity * J.row(1).transpose();
-    if (v) {
-      Eigen::Vector2d a = Eigen::Vector2d::Zero();
-      for (int j = 0; j <= last; ++j) {
-        const double w2 = phid(j) * phid(j);
-        a(0) -= c[static_cast<size_t>(j)] * w2 * std::cos(phi(j));
-        a(1) -= c[static_cast<size_t>(j)] * w2 * std::sin(phi(j));
-      }
-      out.h.noalias() += mass * J.transpose() * a;
-    }
+  Eigen::VectorXd tau(n);
+  double fx = p.payload * ax, fy = p.payload * ay, t = 0.0;  // from beyond the last joint
+  for (int k = n - 1; k >= 0; --k) {
+    const size_t K = static_cast<size_t>(k);
+    const double mx = p.mass[K] * acx[K], my = p.mass[K] * acy[K];
+    t += p.inertia[K] * alpha[K] + cross(cx[K], cy[K], mx, my) + cross(lx[K], ly[K], fx, fy);
+    fx += mx;
+    fy += my;
+    tau(k) = t;
   }
-  if (want_m)
-    for (int k = 0; k < n; ++k)  // J_ωk = [1 … 1 0 … 0] (k+1 ones)
-      out.M.topLeftCorner(k + 1, k + 1).array() += p.inertia[static_cast<size_t>(k)];
-  return out;
+  return tau;
+}
+
+Eigen::MatrixXd rnea_mass_matrix(const ArmParameters& p, const Eigen::VectorXd& q) {
+  const int n = p.dof();
+  Eigen::MatrixXd M(n, n);
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < n; ++i) {
+    e(i) = 1.0;
+    M.col(i) = rnea(p, q, nullptr, &e, 0.0);
+    e(i) = 0.0;
+  }
+  return 0.5 * (M + M.transpose());  // symmetric to rounding; make it exactly so for the LLT
 }
 
 }  // namespace
 
 Eigen::MatrixXd PlanarArm::mass_matrix(const Eigen::VectorXd& q) const {
-  if (!closed_form_) return general_terms(p_, q, nullptr, true).M;
+  if (!closed_form_) return rnea_mass_matrix(p_, q);
   const double m1 = p_.mass[0], m2 = p_.mass[1], mp = p_.payload;
   const double l1 = p_.length[0], l2 = p_.length[1], r1 = p_.com[0], r2 = p_.com[1];
   const double i2 = p_.inertia[1] + m2 * r2 * r2 + mp * l2 * l2;  // link 2 + payload about joint 2
@@ -131,7 +131,7 @@ Eigen::MatrixXd PlanarArm::mass_matrix(const Eigen::VectorXd& q) const {
 }
 
 Eigen::VectorXd PlanarArm::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
-  if (!closed_form_) return general_terms(p_, q, &v, false).h;
+  if (!closed_form_) return rnea(p_, q, &v, nullptr, 0.0);
   const double h = p_.length[0] * (p_.mass[1] * p_.com[1] + p_.payload * p_.length[1]) *
                    std::sin(q(1));
   Eigen::VectorXd c(2);
@@ -141,7 +141,7 @@ Eigen::VectorXd PlanarArm::coriolis(const Eigen::VectorXd& q, const Eigen::Vecto
 }
 
 Eigen::VectorXd PlanarArm::gravity(const Eigen::VectorXd& q) const {
-  if (!closed_form_) return general_terms(p_, q, nullptr, false).g;
+  if (!closed_form_) return rnea(p_, q, nullptr, nullptr, p_.gravity);
   const double m1 = p_.mass[0], m2 = p_.mass[1], mp = p_.payload;
   const double c1 = std::cos(q(0)), c12 = std::cos(q(0) + q(1));
   const double a2 = (m2 * p_.com[1] + mp * p_.length[1]) * c12;

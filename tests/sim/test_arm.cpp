@@ -91,6 +91,92 @@ TEST_CASE("unforced arm conserves energy (N = 2 closed form, N = 2 and N = 4 gen
   // With a wrong sign of the Coriolis term the same run drifts: the test can fail.
 }
 
+namespace {
+// A second, independent formulation for the general-N check: the Lagrangian of the point masses
+// (centres of mass and payload) plus link rotational inertias, with absolute angles
+// φ_k = θ_1 + … + θ_k: M = Σ m JᵀJ + Σ J_k J_ωkᵀ J_ωk, C θ̇ = Σ m Jᵀ (J̇ θ̇), g = Σ m g J_yᵀ.
+using ermcsi::ArmParameters;
+struct PointTerms {
+  Eigen::MatrixXd M;
+  Eigen::VectorXd h, g;
+};
+
+PointTerms general_terms(const ArmParameters& p, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd* v, bool want_m) {
+  const int n = p.dof();
+  Eigen::VectorXd phi(n), phid(n);
+  double acc = 0.0, accd = 0.0;
+  for (int k = 0; k < n; ++k) {
+    acc += q(k);
+    phi(k) = acc;
+    if (v) accd += (*v)(k);
+    phid(k) = accd;
+  }
+  PointTerms out;
+  out.M = Eigen::MatrixXd::Zero(n, n);
+  out.h = Eigen::VectorXd::Zero(n);
+  out.g = Eigen::VectorXd::Zero(n);
+  // Point k in [0, n): centre of mass of link k; point n: the payload at the tip.
+  for (int k = 0; k <= n; ++k) {
+    const double mass = k < n ? p.mass[static_cast<size_t>(k)] : p.payload;
+    if (mass == 0.0 && k == n) continue;
+    const int last = k < n ? k : n - 1;  // the last link whose angle moves this point
+    std::vector<double> c(static_cast<size_t>(last) + 1);
+    for (int j = 0; j <= last; ++j)
+      c[static_cast<size_t>(j)] = (j < k || k == n) ? p.length[static_cast<size_t>(j)]
+                                                    : p.com[static_cast<size_t>(k)];
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(2, n);
+    for (int i = 0; i <= last; ++i)
+      for (int j = i; j <= last; ++j) {
+        J(0, i) -= c[static_cast<size_t>(j)] * std::sin(phi(j));
+        J(1, i) += c[static_cast<size_t>(j)] * std::cos(phi(j));
+      }
+    if (want_m) out.M.noalias() += mass * J.transpose() * J;
+    out.g += mass * p.gravity * J.row(1).transpose();
+    if (v) {
+      Eigen::Vector2d a = Eigen::Vector2d::Zero();
+      for (int j = 0; j <= last; ++j) {
+        const double w2 = phid(j) * phid(j);
+        a(0) -= c[static_cast<size_t>(j)] * w2 * std::cos(phi(j));
+        a(1) -= c[static_cast<size_t>(j)] * w2 * std::sin(phi(j));
+      }
+      out.h.noalias() += mass * J.transpose() * a;
+    }
+  }
+  if (want_m)
+    for (int k = 0; k < n; ++k)  // J_ωk = [1 … 1 0 … 0] (k+1 ones)
+      out.M.topLeftCorner(k + 1, k + 1).array() += p.inertia[static_cast<size_t>(k)];
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("recursive Newton-Euler (N = 4, 7) agrees with the Lagrangian formulation",
+          "[sim][arm]") {
+  ArmParameters p;
+  p.length = {0.3, 0.25, 0.2, 0.1, 0.15, 0.12, 0.08};
+  p.com = {0.15, 0.1, 0.1, 0.05, 0.07, 0.0, 0.04};
+  p.mass = {3, 2, 1.5, 0.5, 0.8, 0.6, 0.3};
+  p.inertia = {0.03, 0.02, 0.01, 0.002, 0.004, 0.0, 0.001};
+  p.payload = 0.7;
+  for (int n : {4, 7}) {
+    ArmParameters q = p;
+    for (auto* v : {&q.length, &q.com, &q.mass, &q.inertia}) v->resize(static_cast<size_t>(n));
+    auto arm = PlanarArm::create(q);
+    REQUIRE(arm.ok());
+    for (int trial = 0; trial < 5; ++trial) {
+      const Eigen::VectorXd th = Eigen::VectorXd::LinSpaced(n, -1.1 + 0.5 * trial, 0.9 - 0.3 * trial);
+      const Eigen::VectorXd dth = Eigen::VectorXd::LinSpaced(n, 2.0 - trial, -1.5 + 0.2 * trial);
+      const PointTerms ref = general_terms(q, th, &dth, true);
+      INFO("N = " << n << ", trial " << trial);
+      // Two exact formulas of the same dynamics: agreement to rounding, relative 1e-12.
+      CHECK((arm->mass_matrix(th) - ref.M).norm() < 1e-12 * ref.M.norm());
+      CHECK((arm->coriolis(th, dth) - ref.h).norm() < 1e-12 * (1.0 + ref.h.norm()));
+      CHECK((arm->gravity(th) - ref.g).norm() < 1e-12 * ref.g.norm());
+    }
+  }
+}
+
 TEST_CASE("arm parameters are validated", "[sim][arm]") {
   ArmParameters p = ArmParameters::paper();
   p.mass[1] = -1;

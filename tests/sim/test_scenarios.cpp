@@ -170,3 +170,28 @@ TEST_CASE("corners of the tuner's box (alpha 1e3..1e9, beta 1e5..1e11, d 0.55..2
         CHECK(finite(r->metrics.iae));
       }
 }
+
+TEST_CASE("a three-link arm (recursive Newton-Euler) is simulated and tracks its references",
+          "[sim][simulator]") {
+  Scenario sc = *builtin_scenario("paper-normal");
+  sc.duration = 2.0;
+  sc.torque_limits = {40.0, 15.0, 5.0};
+  sc.arm.length = {0.3, 0.2, 0.1};
+  sc.arm.com = {0.1, 0.1, 0.05};
+  sc.arm.mass = {3.0, 2.0, 0.5};
+  sc.arm.inertia = {0.03, 0.02, 0.002};
+  JointReference third = sc.reference.joints[1];
+  third.delay = 1.0;
+  third.amplitude = third.offset = 0.3;
+  sc.reference.joints.push_back(third);
+  SimulatorOptions opt;
+  opt.check_convergence = true;
+  auto r = simulate(sc, ControllerSpec::paper(ControllerKind::kType1), opt);
+  REQUIRE(r.ok());
+  INFO(r->FullReport());
+  REQUIRE(r->metrics.iae.size() == 3);
+  CHECK(r->convergence_error < 1e-6);
+  // Type 1 follows every joint's model closely once adapted (measured IAE 0.076, 0.019, 2.6e-6
+  // rad s; joint 1 saturates on its first swing).
+  for (double iae : r->metrics.iae) CHECK(iae < 0.2);
+}

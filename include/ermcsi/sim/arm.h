@@ -19,7 +19,8 @@ struct ArmParameters {
   double payload = 1.0;                       ///< point mass at the tip (the paper's m_3), kg, [0, inf)
   double gravity = 9.81;                      ///< m/s², [0, inf)
   std::vector<double> viscous_friction;       ///< F_ii, N m s/rad, [0, inf); empty = none
-  /// Use the general-N algorithm even for N = 2 (for testing it against the closed form).
+  /// Use the general-N algorithm (recursive Newton–Euler) even for N = 2, to test it against the
+  /// closed form.
   bool force_general_algorithm = false;
 
   int dof() const { return static_cast<int>(length.size()); }
