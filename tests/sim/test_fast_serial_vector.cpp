@@ -63,8 +63,9 @@ TEST_CASE("fast serial kernels: element-wise operations match SUNDIALS bit for b
   const double g = 0.37;
   const std::vector<std::pair<double, double>> coefficients = {
       {1, 1}, {1, -1}, {-1, 1}, {1, g}, {g, 1}, {-1, g}, {g, -1}, {g, g}, {g, -g}, {g, -0.61}};
-  for (const auto& [a, b] : coefficients)
+  for (const auto& ab : coefficients)
     for (int alias = 0; alias < 3; ++alias) {
+      const double a = ab.first, b = ab.second;  // named copies: lambdas cannot capture bindings
       Pair p(c.ctx, 3, rng);
       const auto run = [&](std::vector<N_Vector>& v) {
         N_Vector z = alias == 0 ? v[2] : alias == 1 ? v[0] : v[1];
