@@ -44,6 +44,19 @@ Status check_writable(const std::string& path) {
   if (::access(probe.c_str(), W_OK) != 0) {
     return io_error(fmt::format("{}: directory {} is not writable", path, probe.string()));
   }
+  // access(2) says yes to root almost everywhere (/proc, read-only mounts), so where the file's
+  // own directory exists, create and remove a probe file in it: the write itself will do that.
+  if (probe == dir) {
+    std::string tmpl = (dir / ".ermcsi-probe-XXXXXX").string();
+    std::vector<char> name(tmpl.begin(), tmpl.end());
+    name.push_back('\0');
+    const int fd = ::mkstemp(name.data());
+    if (fd < 0)
+      return io_error(fmt::format("{}: cannot create a file in {} ({})", path, dir.string(),
+                                  std::strerror(errno)));
+    ::close(fd);
+    ::unlink(name.data());
+  }
   if (fs::exists(p, ec) && ::access(p.c_str(), W_OK) != 0) {
     return io_error(fmt::format("{}: file is not writable", path));
   }
