@@ -153,7 +153,8 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
   sub->add_flag("--check-convergence", f->check,
                 "rerun 100x tighter and report the largest θ difference");
   sub->add_flag("--check-sensitivity", f->check_sensitivity,
-                "rerun with θ1(0) moved by 1e-10 rad and report the largest θ difference");
+                "rerun with θ1(0) moved by 1e-10 rad and report the largest θ difference (with "
+                "--check-convergence: between the two tighter runs)");
   sub->add_flag("--json", f->json, "print metrics and solver statistics as JSON");
   sub->add_option("--csv", f->csv, "write the 1 ms time series as CSV");
   sub->add_option("--report", f->report, "write a Markdown report with SVG plots");

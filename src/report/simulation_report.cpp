@@ -238,8 +238,8 @@ std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& p
       "0.5 rad, joint 2 delayed 0.5 s), arm at rest at θ = 0. CVODE BDF with rtol {}, atol θ {} "
       "rad, θ̇ {} rad/s, x_FE {}, gains {}. Each run's convergence error is the largest θ "
       "difference against a rerun with every tolerance 100x tighter; its sensitivity error the largest "
-      "θ difference against a rerun at the same tolerances with θ1(0) = {} rad. Total wall time "
-      "{:.1f} s.\n\n",
+      "θ difference between that tighter rerun and one more with θ1(0) = {} rad (the dynamics' "
+      "own amplification of a rounding-sized perturbation). Total wall time {:.1f} s.\n\n",
       fmt_sig(o.rtol), fmt_sig(o.atol_angle), fmt_sig(o.atol_velocity), fmt_sig(o.atol_error_state),
       fmt_sig(o.atol_gain), fmt_sig(o.sensitivity_perturbation), paper.wall_seconds);
   md += "The PID gains are ours (the paper does not give its \"best tuned\" gains): kp = (600, 80) "
@@ -278,8 +278,8 @@ std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& p
   if (!sensitive.empty())
     md += fmt::format(
         "\n**Sensitive dynamics.** These runs changed by more than 1e-6 rad when every tolerance "
-        "was made 100x tighter, and by a similar amount when θ1(0) was moved by {} rad at the "
-        "default tolerances: {}. Their closed loop amplifies rounding-sized perturbations (a "
+        "was made 100x tighter, and their tighter reruns changed by a similar amount when θ1(0) was "
+        "moved by {} rad: {}. Their closed loop amplifies rounding-sized perturbations (a "
         "tolerance change is one), so no tolerance makes the trajectory converge; each run is "
         "reproducible bit for bit from its inputs, but its curves and metrics are meaningful only "
         "to about that size, and a claim must not rest on smaller differences.\n",

@@ -323,35 +323,47 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
   probe.record_trajectory = false;
   probe.residual_interval = 0.0;
   probe.check_convergence = probe.check_sensitivity = false;
-  if (options.check_sensitivity) {
-    ClosedLoopModel moved = *model;
-    moved.theta0[0] += options.sensitivity_perturbation;
-    SimulationResult other;
-    std::vector<double> grid_moved;
-    const Status st = integrate(moved, probe, &other, &grid_moved);
-    if (!st.ok())
-      return Error{st.code(), "sensitivity check (theta1(0) + " +
-                                  format_number(options.sensitivity_perturbation) +
-                                  " rad): " + st.message()};
-    result.sensitivity_error = max_difference(grid_moved);
-  }
+  SimulatorOptions tight = probe;
+  const double f = options.convergence_factor;
   if (options.check_convergence) {
-    SimulatorOptions tight = probe;
-    const double f = options.convergence_factor;
     tight.rtol /= f;
     tight.atol_angle /= f;
     tight.atol_velocity /= f;
     tight.atol_error_state /= f;
     tight.atol_gain /= f;
     if (tight.max_wall_seconds > 0.0) tight.max_wall_seconds *= 20.0;
+  }
+  std::vector<double> grid_fine;
+  if (options.check_convergence) {
     SimulationResult fine;
-    std::vector<double> grid_fine;
     const Status st = integrate(*model, tight, &fine, &grid_fine);
     if (!st.ok())
       return Error{st.code(), "convergence check (tolerances / " + format_number(f) +
                                   "): " + st.message()};
     result.convergence_error = max_difference(grid_fine);
     result.convergence_solver = fine.solver;
+  }
+  if (options.check_sensitivity) {
+    // With the convergence check, the perturbed run uses the tighter tolerances too and is
+    // compared with the tighter run, so that the default run's own error is not mistaken for
+    // the perturbation's effect; alone, it is compared with the run itself.
+    ClosedLoopModel moved = *model;
+    moved.theta0[0] += options.sensitivity_perturbation;
+    SimulationResult other;
+    std::vector<double> grid_moved;
+    const Status st = integrate(moved, tight, &other, &grid_moved);
+    if (!st.ok())
+      return Error{st.code(), "sensitivity check (theta1(0) + " +
+                                  format_number(options.sensitivity_perturbation) +
+                                  " rad): " + st.message()};
+    if (options.check_convergence) {
+      double err = 0.0;
+      for (size_t i = 0; i < std::min(grid_fine.size(), grid_moved.size()); ++i)
+        err = std::max(err, std::abs(grid_fine[i] - grid_moved[i]));
+      result.sensitivity_error = err;
+    } else {
+      result.sensitivity_error = max_difference(grid_moved);
+    }
   }
   return result;
 }

@@ -210,6 +210,19 @@ TEST_CASE("sensitivity check: the noisy type-2 loop amplifies a 1e-10 rad pertur
   CHECK(t1->sensitivity_error < 1e-8);
   CHECK(t2->sensitivity_error > 1e-5);
   CHECK(t1->convergence_error < 0.0);  // not asked for
+  // With the convergence check both runs of the comparison are the tighter ones, so type 1's
+  // sensitivity is the perturbation itself (no numerical floor) while type 2's stays large,
+  // of the order of its convergence error.
+  opt.check_convergence = true;
+  auto c1 = simulate(sc, ControllerSpec::paper(ControllerKind::kType1), opt);
+  auto c2 = simulate(sc, ControllerSpec::paper(ControllerKind::kType2), opt);
+  REQUIRE(c1.ok());
+  REQUIRE(c2.ok());
+  INFO("type 1 " << c1->sensitivity_error << ", type 2 " << c2->sensitivity_error
+                 << " (convergence " << c2->convergence_error << ")");
+  CHECK(c1->sensitivity_error < 1e-9);
+  CHECK(c2->sensitivity_error > 1e-5);
+  CHECK(c2->sensitivity_error > 0.1 * c2->convergence_error);
 }
 
 TEST_CASE("sensitivity perturbation is validated", "[sim][simulator]") {

@@ -68,10 +68,14 @@ struct SimulatorOptions {
   /// on the output grid (SimulationResult::convergence_error).
   bool check_convergence = false;
   double convergence_factor = 100.0;  ///< (1, 1e6]
-  /// Rerun at the same tolerances with θ_1(0) moved by sensitivity_perturbation and report the
-  /// largest θ difference (SimulationResult::sensitivity_error). A convergence error that no
-  /// tolerance removes but that a perturbation far below it reproduces is a property of the
-  /// dynamics (sensitive dependence on rounding-sized perturbations), not of the solver.
+  /// Rerun with θ_1(0) moved by sensitivity_perturbation and report the largest θ difference
+  /// (SimulationResult::sensitivity_error). With check_convergence both the perturbed and the
+  /// unperturbed run use the tighter tolerances, so the difference is the dynamics' response to
+  /// the perturbation, not the default run's own error; without it the perturbed run uses these
+  /// tolerances and is compared with the run itself (its error is then a floor). A convergence
+  /// error that tighter tolerances do not remove but that a perturbation far below it
+  /// reproduces is a property of the dynamics (sensitive dependence on rounding-sized
+  /// perturbations), not of the solver.
   bool check_sensitivity = false;
   double sensitivity_perturbation = 1e-10;  ///< rad, (0, 1e-3]
 
