@@ -313,10 +313,10 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
   std::vector<double> grid;
   const bool need_grid = options.check_convergence || options.check_sensitivity;
   ERMCSI_RETURN_IF_ERROR(integrate(*model, options, &result, need_grid ? &grid : nullptr));
-  const auto max_difference = [&grid](const std::vector<double>& other) {
+  const auto max_difference = [](const std::vector<double>& a, const std::vector<double>& b) {
     double err = 0.0;
-    for (size_t i = 0; i < std::min(grid.size(), other.size()); ++i)
-      err = std::max(err, std::abs(grid[i] - other[i]));
+    for (size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+      err = std::max(err, std::abs(a[i] - b[i]));
     return err;
   };
   SimulatorOptions probe = options;  // the reruns record nothing but the θ grid
@@ -340,7 +340,7 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
     if (!st.ok())
       return Error{st.code(), "convergence check (tolerances / " + format_number(f) +
                                   "): " + st.message()};
-    result.convergence_error = max_difference(grid_fine);
+    result.convergence_error = max_difference(grid, grid_fine);
     result.convergence_solver = fine.solver;
   }
   if (options.check_sensitivity) {
@@ -356,14 +356,8 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
       return Error{st.code(), "sensitivity check (theta1(0) + " +
                                   format_number(options.sensitivity_perturbation) +
                                   " rad): " + st.message()};
-    if (options.check_convergence) {
-      double err = 0.0;
-      for (size_t i = 0; i < std::min(grid_fine.size(), grid_moved.size()); ++i)
-        err = std::max(err, std::abs(grid_fine[i] - grid_moved[i]));
-      result.sensitivity_error = err;
-    } else {
-      result.sensitivity_error = max_difference(grid_moved);
-    }
+    result.sensitivity_error =
+        max_difference(options.check_convergence ? grid_fine : grid, grid_moved);
   }
   return result;
 }
