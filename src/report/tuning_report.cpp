@@ -81,6 +81,15 @@ json controller_json(const TunedController& tc) {
     stages.push_back(st);
   }
   j["stages"] = stages;
+  json probes = json::array();
+  for (const ParameterProbe& pr : tc.probes)
+    probes.push_back({{"name", pr.name},
+                      {"tuned", json_number(pr.tuned)},
+                      {"minus", json_number(pr.minus)},
+                      {"plus", json_number(pr.plus)},
+                      {"cost_minus", json_number(pr.cost_minus)},
+                      {"cost_plus", json_number(pr.cost_plus)}});
+  j["probes"] = probes;
   json scen = json::array();
   for (std::size_t i = 0; i < tc.tuned_outcomes.size(); ++i) {
     json s;
@@ -312,6 +321,41 @@ std::vector<ReportFile> render_tuning_report(const TuningRunResult& run,
   if (run.pid) {
     md += "### PID baseline\n\n" + stage_table(*run.pid);
     md += "![cost over evaluations](" + figure("cost-pid", cost_plot(*run.pid, "Cost over objective calls, PID")) + ")\n\n";
+  }
+
+  // How well the cost determines each tuned parameter.
+  if (!tc.probes.empty()) {
+    md += "## How well the cost determines each parameter\n\n";
+    md += fmt::format(
+        "J at the tuned point (J = {}) with one parameter moved by ±{} of its {} range in the "
+        "optimiser's unit box, the others fixed. A change below 0.1 % either way means this cost "
+        "does not determine the parameter: other values would serve as well.\n\n",
+        cost_text(tc.tuned_cost), fmt_sig(run.options.probe_step, 2), "log or linear");
+    const auto side = [](double value, double cost, double tuned, const std::string& note) {
+      if (!std::isfinite(cost)) return std::pair<std::string, std::string>{fmt_sig(value, 4), note};
+      const std::string c = fmt::format("{} ({:+.3g} %){}", cost_text(cost),
+                                        100.0 * (cost / tuned - 1.0),
+                                        note.empty() ? "" : ", " + note);
+      return std::pair<std::string, std::string>{fmt_sig(value, 4), c};
+    };
+    std::vector<std::vector<std::string>> rows;
+    for (const ParameterProbe& pr : tc.probes) {
+      const auto lo = side(pr.minus, pr.cost_minus, tc.tuned_cost, pr.note_minus);
+      const auto hi = side(pr.plus, pr.cost_plus, tc.tuned_cost, pr.note_plus);
+      const double spread = std::max(std::isfinite(pr.cost_minus)
+                                         ? std::abs(pr.cost_minus / tc.tuned_cost - 1.0)
+                                         : 0.0,
+                                     std::isfinite(pr.cost_plus)
+                                         ? std::abs(pr.cost_plus / tc.tuned_cost - 1.0)
+                                         : 0.0);
+      const bool any = std::isfinite(pr.cost_minus) || std::isfinite(pr.cost_plus);
+      rows.push_back({pr.name, fmt_sig(pr.tuned, 6), lo.first, lo.second, hi.first, hi.second,
+                      !any ? "not probed" : spread < 1e-3 ? "**not determined**" : "determined"});
+    }
+    md += markdown_table({"parameter", "tuned", "moved down to", "J there", "moved up to",
+                          "J there", "verdict"},
+                         rows);
+    md += "\n";
   }
 
   // Per-scenario metrics on the tuning set.

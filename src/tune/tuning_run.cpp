@@ -4,6 +4,7 @@
 #include <ceres/version.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <nlopt.hpp>
@@ -59,7 +60,53 @@ void filter_verdicts(const ControllerSpec& spec, TunedController* tc) {
   if (auto v = check_filter(kf_path(pair->G_F, spec.filters.eps0))) tc->kf_verdict = *v;
 }
 
-Expected<TunedController> tune_one(const TuningProblem& problem, const OptimizerOptions& opt) {
+// J at the tuned point with one coordinate moved by ±step in the unit box (clamped).
+void probe_parameters(const TuningObjective& obj, const TuningProblem& problem,
+                      const OptimizerOptions& opt, double step, TunedController* tc) {
+  const ParameterSpace& space = obj.space();
+  const std::vector<double>& u0 = tc->optimization.best_unit;
+  if (step <= 0.0 || u0.size() != static_cast<std::size_t>(space.size())) return;
+  const std::vector<double> x0 = space.from_unit(u0);
+  for (int i = 0; i < space.size() && !interrupt_requested(); ++i) {
+    const std::size_t I = static_cast<std::size_t>(i);
+    ParameterProbe p;
+    p.name = space.specs()[I].name;
+    p.tuned = x0[I];
+    for (const double sign : {-1.0, 1.0}) {
+      std::vector<double> u = u0;
+      u[I] = std::clamp(u0[I] + sign * step, 0.0, 1.0);
+      const double value = space.from_unit(u)[I];
+      double cost = std::nan("");
+      std::string note;
+      if (u[I] == u0[I]) {
+        cost = tc->tuned_cost;
+        note = "at the bound";
+      } else {
+        const ControllerSpec spec = obj.spec_for(space.from_unit(u));
+        const StabilityVerdict v = check_stability(spec, problem.waive_osp);
+        if (!v.ok) {
+          note = "refused: " + v.reason;
+        } else {
+          double c = 0.0;
+          const std::vector<VariantOutcome> out = obj.evaluate_spec(spec, opt.threads, &c);
+          const bool ok = std::all_of(out.begin(), out.end(),
+                                      [](const VariantOutcome& o) { return o.ok; });
+          if (ok)
+            cost = c;
+          else
+            note = "a simulation failed";
+        }
+      }
+      (sign < 0 ? p.minus : p.plus) = value;
+      (sign < 0 ? p.cost_minus : p.cost_plus) = cost;
+      (sign < 0 ? p.note_minus : p.note_plus) = note;
+    }
+    tc->probes.push_back(std::move(p));
+  }
+}
+
+Expected<TunedController> tune_one(const TuningProblem& problem, const OptimizerOptions& opt,
+                                   double probe_step) {
   auto objective = TuningObjective::create(problem, opt.threads);
   if (!objective) return objective.error();
   const TuningObjective& obj = **objective;
@@ -83,6 +130,7 @@ Expected<TunedController> tune_one(const TuningProblem& problem, const Optimizer
     tc.tuned_cost = tc.optimization.best_eval.cost;
   }
   filter_verdicts(tc.tuned_spec, &tc);
+  if (!interrupt_requested()) probe_parameters(obj, problem, opt, probe_step, &tc);
   return tc;
 }
 
@@ -109,6 +157,7 @@ std::vector<TuningScenario> TuningRunOptions::default_validation() {
 
 Status TuningRunOptions::Validate() const {
   ERMCSI_RETURN_IF_ERROR(optimizer.Validate());
+  ERMCSI_RETURN_IF_ERROR(require_in_range("probe_step", probe_step, 0.0, 0.5));
   for (const auto& v : validation) {
     auto s = builtin_scenario(v.scenario, "validation scenario");
     if (!s) return s.error();
@@ -156,7 +205,7 @@ Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningR
         "OSP condition WAIVED (--waive-osp): the stability Proposition of section III-D does not "
         "cover these results");
 
-  auto main = tune_one(problem, options.optimizer);
+  auto main = tune_one(problem, options.optimizer, options.probe_step);
   if (!main) return main.error();
   out.main = std::move(*main);
   for (const auto& w : out.main.optimization.warnings) out.warnings.push_back(w);
@@ -172,7 +221,7 @@ Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningR
       pid.parameters.push_back(*default_parameter(ControllerKind::kPid, n, pid.base));
     OptimizerOptions po = options.optimizer;
     if (!po.checkpoint_path.empty()) po.checkpoint_path += ".pid";
-    auto tuned = tune_one(pid, po);
+    auto tuned = tune_one(pid, po, options.probe_step);
     if (!tuned) return tuned.error();
     out.pid = std::move(*tuned);
   }

@@ -141,3 +141,45 @@ TEST_CASE("a short type-1 run improves a bad start, rejects the non-OSP region, 
     CHECK(b.main.optimization.trace[i].cost == oa.trace[i].cost);
   CHECK(b.main.optimization.best_x == oa.best_x);
 }
+
+TEST_CASE("parameter probes: J one step either side of the tuned point, clamped at the bounds",
+          "[tune]") {
+  auto p = short_problem(0.8);
+  // β starts at its upper bound, so its upward probe is clamped; α and d can move both ways.
+  p.parameters = {{"alpha", 1e3, 1e9, 1e7, ParameterScale::kLog},
+                  {"beta", 1e5, 1e9, 1e9, ParameterScale::kLog},
+                  {"d", 0.55, 2.0, 1.0, ParameterScale::kLinear}};
+  TuningRunOptions ro;
+  ro.pid_baseline = false;
+  ro.validation.clear();
+  ro.step_scenarios.clear();
+  ro.optimizer.max_evals = 3;
+  ro.optimizer.local = LocalAlgorithm::kNone;
+  ro.optimizer.refine = RefineMethod::kNone;
+  ro.optimizer.threads = 2;
+  auto r = run_tuning(p, ro);
+  INFO((r.ok() ? std::string() : r.message()));
+  REQUIRE(r.ok());
+  const TunedController& tc = r->main;
+  REQUIRE(tc.probes.size() == 3);
+  for (const ParameterProbe& pr : tc.probes) {
+    INFO(pr.name << ": " << pr.minus << " -> " << pr.cost_minus << " (" << pr.note_minus << "), "
+                 << pr.plus << " -> " << pr.cost_plus << " (" << pr.note_plus << ")");
+    CHECK(pr.minus <= pr.tuned);
+    CHECK(pr.plus >= pr.tuned);
+    // A probe either has a cost or says why not.
+    CHECK((std::isfinite(pr.cost_minus) || !pr.note_minus.empty()));
+    CHECK((std::isfinite(pr.cost_plus) || !pr.note_plus.empty()));
+  }
+  const ParameterProbe& beta = tc.probes[1];
+  if (beta.tuned == 1e9) {  // still at the bound after the tiny run: the clamped side is J itself
+    CHECK(beta.plus == 1e9);
+    CHECK(beta.note_plus == "at the bound");
+    CHECK(beta.cost_plus == tc.tuned_cost);
+  }
+  // Moving d by 5 % of [0.55, 2] changes this cost measurably (the model's damping).
+  const ParameterProbe& d = tc.probes[2];
+  CHECK(std::abs(d.cost_minus / tc.tuned_cost - 1.0) > 1e-4);
+  ro.probe_step = 0.6;
+  CHECK(!run_tuning(p, ro).ok());
+}

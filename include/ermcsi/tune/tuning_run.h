@@ -23,9 +23,22 @@ struct TuningRunOptions {
   std::vector<TuningScenario> validation = default_validation();
   /// Scenarios whose step responses are plotted (full length).
   std::vector<std::string> step_scenarios = {"paper-normal", "paper-strict"};
+  /// Step of the one-at-a-time probes around the tuned point, in unit-box coordinates (0.05 =
+  /// 5 % of a parameter's log or linear range), [0, 0.5]; 0 = no probes.
+  double probe_step = 0.05;
 
   static std::vector<TuningScenario> default_validation();
   Status Validate() const;
+};
+
+/// J with one parameter moved off the tuned point by ±TuningRunOptions::probe_step of its unit
+/// (log or linear) range, the others fixed: how well the cost determines that parameter.
+struct ParameterProbe {
+  std::string name;
+  double tuned = 0;
+  double minus = 0, plus = 0;            ///< the moved values (clamped to the bounds)
+  double cost_minus = 0, cost_plus = 0;  ///< J there; NaN when refused (stability) or failed
+  std::string note_minus, note_plus;     ///< why a cost is missing, else empty
 };
 
 /// One tuned controller and its evidence.
@@ -38,6 +51,7 @@ struct TunedController {
   std::vector<VariantOutcome> paper_outcomes, tuned_outcomes;  ///< per tuning task
   StabilityVerdict paper_stability, tuned_stability;
   std::optional<FilterVerdict> gp_verdict, kf_verdict;  ///< of the tuned filters
+  std::vector<ParameterProbe> probes;  ///< one per free parameter (empty when interrupted)
 };
 
 /// One trajectory of a step-response plot.
