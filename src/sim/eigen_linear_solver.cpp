@@ -205,8 +205,7 @@ bool invert_block(const MatContent& M, int at, int b, double* d) {
     d[1] = -bb / det;
     d[2] = -cc / det;
     d[3] = a / det;
-    return std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]) &&
-           std::isfinite(d[3]);
+    return std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]) && std::isfinite(d[3]);
   }
   Eigen::MatrixXd D(b, b);
   for (int r = 0; r < b; ++r)
@@ -313,8 +312,8 @@ int ls_solve(SUNLinearSolver LS, SUNMatrix, N_Vector x, N_Vector b, double) {
 SUNMatrix make_eigen_matrix(int n, SUNContext ctx) {
   SUNMatrix A = SUNMatNewEmpty(ctx);
   if (!A) return nullptr;
-  A->content = new MatContent{n, std::make_shared<Eigen::MatrixXd>(Eigen::MatrixXd::Zero(n, n)),
-                              1.0, 0.0};
+  A->content =
+      new MatContent{n, std::make_shared<Eigen::MatrixXd>(Eigen::MatrixXd::Zero(n, n)), 1.0, 0.0};
   A->ops->getid = mat_id;
   A->ops->clone = mat_clone;
   A->ops->destroy = mat_destroy;

@@ -28,7 +28,6 @@ double* eigen_matrix_jacobian_storage(SUNMatrix A);
 
 /// split = n: plain LU. split < n: Schur complement; `blocks` are the sizes of the diagonal
 /// blocks of M22 in order (summing to n − split).
-SUNLinearSolver make_eigen_linear_solver(int n, int split, std::vector<int> blocks,
-                                         SUNContext ctx);
+SUNLinearSolver make_eigen_linear_solver(int n, int split, std::vector<int> blocks, SUNContext ctx);
 
 }  // namespace ermcsi

@@ -37,8 +37,7 @@ void axpy(double a, const double* x, double* y, sunindextype n) {
 
 // z = a x + b y on raw arrays, with the special cases of N_VLinearSum_Serial.
 ERMCSI_VECTOR_CLONES
-void linear_sum(double a, const double* x, double b, const double* y, double* z,
-                sunindextype n) {
+void linear_sum(double a, const double* x, double b, const double* y, double* z, sunindextype n) {
   if (b == 1.0 && z == y) return axpy(a, x, z, n);
   if (a == 1.0 && z == x) return axpy(b, y, z, n);
   if (a == 1.0 && b == 1.0) {

@@ -75,8 +75,7 @@ TEST_CASE("Schur linear solver equals a dense solve of I - gamma J", "[sim][line
       const Eigen::VectorXd ref = M.fullPivLu().solve(rhs);
       const Eigen::VectorXd sol = Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n);
       INFO("schur " << schur << ", gamma " << gamma << ", cond "
-                    << M.jacobiSvd().singularValues()(0) /
-                           M.jacobiSvd().singularValues()(n - 1));
+                    << M.jacobiSvd().singularValues()(0) / M.jacobiSvd().singularValues()(n - 1));
       // Both are backward-stable LU solves of a well-conditioned system (cond < 1e3 here).
       CHECK(relative_error(sol, ref) < 1e-12);
     }
@@ -87,8 +86,7 @@ TEST_CASE("Schur linear solver equals a dense solve of I - gamma J", "[sim][line
     REQUIRE(SUNMatScaleAddI(-1e-3, A) == 0);
     REQUIRE(SUNLinSolSetup(LS, A) == 0);
     REQUIRE(SUNLinSolSolve(LS, A, x, b, 0.0) == 0);
-    const Eigen::VectorXd ref =
-        (Eigen::MatrixXd::Identity(n, n) - 1e-3 * J).fullPivLu().solve(rhs);
+    const Eigen::VectorXd ref = (Eigen::MatrixXd::Identity(n, n) - 1e-3 * J).fullPivLu().solve(rhs);
     CHECK(relative_error(Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n), ref) < 1e-12);
 
     N_VDestroy(x);

@@ -10,13 +10,13 @@
 
 namespace ermcsi::limits {
 
-inline constexpr long long kMaxDof = 64;          ///< joints m (dense m·n x m·n matrices)
-inline constexpr long long kMaxModelOrder = 16;   ///< reference-model order n per joint
-inline constexpr long long kMaxLinks = 16;        ///< links of the planar arm
-inline constexpr double kMaxDuration = 1e6;       ///< simulated time per run, s
-inline constexpr double kMaxSamples = 1e8;        ///< controller samples / noise holds per run
+inline constexpr long long kMaxDof = 64;         ///< joints m (dense m·n x m·n matrices)
+inline constexpr long long kMaxModelOrder = 16;  ///< reference-model order n per joint
+inline constexpr long long kMaxLinks = 16;       ///< links of the planar arm
+inline constexpr double kMaxDuration = 1e6;      ///< simulated time per run, s
+inline constexpr double kMaxSamples = 1e8;       ///< controller samples / noise holds per run
 inline constexpr long long kMaxEvaluations = 10'000'000;  ///< simulations per tuning run
-inline constexpr long long kMaxThreads = 256;     ///< worker threads
+inline constexpr long long kMaxThreads = 256;             ///< worker threads
 
 /// " (a resource limit: raise ermcsi::limits::<constant> in include/ermcsi/core/limits.h and
 /// rebuild)", appended to the range message of a field bounded by a resource limit.
