@@ -327,30 +327,29 @@ std::vector<ReportFile> render_tuning_report(const TuningRunResult& run,
   if (!tc.probes.empty()) {
     md += "## How well the cost determines each parameter\n\n";
     md += fmt::format(
-        "J at the tuned point (J = {}) with one parameter moved by ±{} of its {} range in the "
-        "optimiser's unit box, the others fixed. A change below 0.1 % either way means this cost "
-        "does not determine the parameter: other values would serve as well.\n\n",
-        cost_text(tc.tuned_cost), fmt_sig(run.options.probe_step, 2), "log or linear");
-    const auto side = [](double value, double cost, double tuned, const std::string& note) {
-      if (!std::isfinite(cost)) return std::pair<std::string, std::string>{fmt_sig(value, 4), note};
-      const std::string c = fmt::format("{} ({:+.3g} %){}", cost_text(cost),
-                                        100.0 * (cost / tuned - 1.0),
-                                        note.empty() ? "" : ", " + note);
-      return std::pair<std::string, std::string>{fmt_sig(value, 4), c};
+        "J at the tuned point (J = {}) with one parameter moved by ±{} of its log or linear range "
+        "in the optimiser's unit box, the others fixed. A change below 0.1 % either way means this "
+        "cost does not determine the parameter: other values would serve as well.\n\n",
+        cost_text(tc.tuned_cost), fmt_sig(run.options.probe_step, 2));
+    const auto change = [&tc](double cost) { return cost / tc.tuned_cost - 1.0; };
+    const auto cost_cell = [&](double cost, const std::string& note) {
+      if (!std::isfinite(cost)) return note;
+      return fmt::format("{} ({:+.3g} %){}", cost_text(cost), 100.0 * change(cost),
+                         note.empty() ? "" : ", " + note);
     };
     std::vector<std::vector<std::string>> rows;
     for (const ParameterProbe& pr : tc.probes) {
-      const auto lo = side(pr.minus, pr.cost_minus, tc.tuned_cost, pr.note_minus);
-      const auto hi = side(pr.plus, pr.cost_plus, tc.tuned_cost, pr.note_plus);
-      const double spread = std::max(std::isfinite(pr.cost_minus)
-                                         ? std::abs(pr.cost_minus / tc.tuned_cost - 1.0)
-                                         : 0.0,
-                                     std::isfinite(pr.cost_plus)
-                                         ? std::abs(pr.cost_plus / tc.tuned_cost - 1.0)
-                                         : 0.0);
-      const bool any = std::isfinite(pr.cost_minus) || std::isfinite(pr.cost_plus);
-      rows.push_back({pr.name, fmt_sig(pr.tuned, 6), lo.first, lo.second, hi.first, hi.second,
-                      !any ? "not probed" : spread < 1e-3 ? "**not determined**" : "determined"});
+      double spread = 0.0;
+      bool probed = false;
+      for (const double c : {pr.cost_minus, pr.cost_plus})
+        if (std::isfinite(c)) {
+          probed = true;
+          spread = std::max(spread, std::abs(change(c)));
+        }
+      rows.push_back({pr.name, fmt_sig(pr.tuned, 6), fmt_sig(pr.minus, 4),
+                      cost_cell(pr.cost_minus, pr.note_minus), fmt_sig(pr.plus, 4),
+                      cost_cell(pr.cost_plus, pr.note_plus),
+                      !probed ? "not probed" : spread < 1e-3 ? "**not determined**" : "determined"});
     }
     md += markdown_table({"parameter", "tuned", "moved down to", "J there", "moved up to",
                           "J there", "verdict"},

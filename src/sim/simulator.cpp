@@ -299,10 +299,10 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
           format_number(options.sample_rate), format_number(scenario.duration),
           format_number(samples)));
     if (samples > limits::kMaxSamples)
-      return invalid_input(fmt::format("sample_rate: {} Hz gives {} samples; at most {} are allowed{}",
-                                       format_number(options.sample_rate), format_number(samples),
-                                       format_number(limits::kMaxSamples),
-                                       limits::raise_hint("kMaxSamples")));
+      return invalid_input(
+          fmt::format("sample_rate: {} Hz gives {} samples; at most {} are allowed{}",
+                      format_number(options.sample_rate), format_number(samples),
+                      format_number(limits::kMaxSamples), limits::raise_hint("kMaxSamples")));
   }
   auto model = ClosedLoopModel::build(scenario, controller, options);
   if (!model) return model.error();
@@ -319,24 +319,22 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
       err = std::max(err, std::abs(a[i] - b[i]));
     return err;
   };
-  SimulatorOptions probe = options;  // the reruns record nothing but the θ grid
-  probe.record_trajectory = false;
-  probe.residual_interval = 0.0;
-  probe.check_convergence = probe.check_sensitivity = false;
-  SimulatorOptions tight = probe;
-  const double f = options.convergence_factor;
-  if (options.check_convergence) {
-    tight.rtol /= f;
-    tight.atol_angle /= f;
-    tight.atol_velocity /= f;
-    tight.atol_error_state /= f;
-    tight.atol_gain /= f;
-    if (tight.max_wall_seconds > 0.0) tight.max_wall_seconds *= 20.0;
-  }
+  // The reruns record nothing but the θ grid; with the convergence check they are the tighter ones.
+  SimulatorOptions rerun = options;
+  rerun.record_trajectory = false;
+  rerun.residual_interval = 0.0;
+  rerun.check_convergence = rerun.check_sensitivity = false;
   std::vector<double> grid_fine;
   if (options.check_convergence) {
+    const double f = options.convergence_factor;
+    rerun.rtol /= f;
+    rerun.atol_angle /= f;
+    rerun.atol_velocity /= f;
+    rerun.atol_error_state /= f;
+    rerun.atol_gain /= f;
+    if (rerun.max_wall_seconds > 0.0) rerun.max_wall_seconds *= 20.0;
     SimulationResult fine;
-    const Status st = integrate(*model, tight, &fine, &grid_fine);
+    const Status st = integrate(*model, rerun, &fine, &grid_fine);
     if (!st.ok())
       return Error{st.code(), "convergence check (tolerances / " + format_number(f) +
                                   "): " + st.message()};
@@ -351,7 +349,7 @@ Expected<SimulationResult> simulate(const Scenario& scenario, const ControllerSp
     moved.theta0[0] += options.sensitivity_perturbation;
     SimulationResult other;
     std::vector<double> grid_moved;
-    const Status st = integrate(moved, tight, &other, &grid_moved);
+    const Status st = integrate(moved, rerun, &other, &grid_moved);
     if (!st.ok())
       return Error{st.code(), "sensitivity check (theta1(0) + " +
                                   format_number(options.sensitivity_perturbation) +
