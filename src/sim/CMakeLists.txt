@@ -11,5 +11,6 @@ ermcsi_stage(sim
     eigen_linear_solver.cpp
     fast_serial_vector.cpp
     simulator.cpp
+    step_info.cpp
   DEPS ermcsi_robot SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
        SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared fmt::fmt)
