@@ -37,7 +37,7 @@ Expected<TunedController> tune_pid(const RobotModel& robot, const ReportFlags& f
   o.pid_baseline = false;
   o.validation.clear();
   o.step_scenarios.clear();
-  o.probe_step = 0.0;
+  o.profile_step = 0.0;
   auto r = run_tuning(p, o);
   if (!r) return r.error();
   if (!r->main.optimization.found_feasible)

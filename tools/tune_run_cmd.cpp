@@ -16,6 +16,7 @@
 #include "ermcsi/core/limits.h"
 #include "ermcsi/core/file_io.h"
 #include "ermcsi/core/interrupt.h"
+#include "ermcsi/core/parse.h"
 #include "ermcsi/report/tuning_report.h"
 #include "ermcsi/tune/pid_defaults.h"
 #include "ermcsi/tune/thread_pool.h"
@@ -28,12 +29,14 @@ constexpr const char* kTool = "ermcsi-tune";
 
 struct RunFlags {
   std::string config, controller, scenarios, params, algorithm, local, refine, checkpoint, report;
-  std::string robot, design;
+  std::string robot, design, cost, joint_weights;
+  std::vector<std::string> requirements;
   long max_evals = 0;
   double max_time = 0;
   unsigned long seed = 1;
   int threads = 0;
   bool resume = false, json = false, waive_osp = false, no_pid = false, no_report = false;
+  bool no_validation = false;
 };
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -90,6 +93,41 @@ Status apply_robot_flags(const RunFlags& f, const CLI::App& sub, TuningConfig* c
   return Status::Ok();
 }
 
+/// --cost, --joint-weights, --require (which replaces the requirement set; "none" empties it).
+Status apply_cost_flags(const RunFlags& f, const CLI::App& sub, TuningConfig* c) {
+  CostWeights& w = c->problem.weights;
+  if (sub.count("--cost")) {
+    auto form = parse_iae_form(f.cost, "--cost");
+    if (!form) return form.error();
+    w.iae_form = *form;
+  }
+  if (sub.count("--joint-weights")) {
+    auto v = parse_coefficient_list(f.joint_weights, "--joint-weights");
+    if (!v) return v.error();
+    w.joint_weights = *v;
+    if (w.iae_form != IaeForm::kSum)
+      return invalid_input("--joint-weights: applies to --cost sum only");
+  }
+  if (sub.count("--require")) {
+    c->problem.requirements.clear();
+    for (const auto& text : f.requirements) {
+      if (text == "none") {
+        if (f.requirements.size() > 1)
+          return invalid_input("--require: 'none' cannot be combined with other requirements");
+        continue;
+      }
+      auto r = parse_requirement(text, "--require");
+      if (!r) return r.error();
+      c->problem.requirements.push_back(*r);
+    }
+  }
+  if (f.no_validation) {
+    c->run.validation.clear();
+    c->run.step_scenarios.clear();
+  }
+  return Status::Ok();
+}
+
 /// Applies the flags on top of the configuration. Errors name the flag.
 Status apply_flags(const RunFlags& f, const CLI::App& sub, TuningConfig* c) {
   if (sub.count("--controller")) {
@@ -130,13 +168,12 @@ Status apply_flags(const RunFlags& f, const CLI::App& sub, TuningConfig* c) {
       const TuningScenario* existing = nullptr;
       for (const auto& s : c->problem.scenarios)
         if (s.scenario == name) existing = &s;
-      const std::optional<double> window =
-          c->problem.robot ? std::nullopt : std::optional<double>(4.0);
       scen.push_back(existing ? *existing
-                              : TuningScenario{name, window, {}, Aggregation::kMean, 1.0});
+                              : TuningScenario{name, std::nullopt, {}, Aggregation::kMean, 1.0});
     }
     c->problem.scenarios = scen;
   }
+  ERMCSI_RETURN_IF_ERROR(apply_cost_flags(f, sub, c));
   OptimizerOptions& o = c->run.optimizer;
   if (sub.count("--algorithm")) {
     auto a = parse_global_algorithm(f.algorithm, "--algorithm");
@@ -220,6 +257,11 @@ int run_tune(const RunFlags& f, const CLI::App& sub, const std::string& command)
   auto result = run_tuning(config.problem, config.run);
   if (!result) return cli::report_error(kTool, result.error());
   result->command = command;
+  // No candidate met the requirements: say how close the closest came, write no report.
+  if (const std::string why = infeasibility_report(*result); !why.empty()) {
+    std::fprintf(stderr, "%s: error: %s\n", kTool, why.c_str());
+    return cli::kExitVerificationFailed;
+  }
   if (!report.empty())
     if (auto st = write_report_bundle(render_tuning_report(*result, report)); !st.ok())
       return cli::report_error(kTool, st.error());
@@ -231,11 +273,6 @@ int run_tune(const RunFlags& f, const CLI::App& sub, const std::string& command)
                      ? ""
                      : "; continue with the same flags plus --resume");
     return cli::kExitInterrupted;
-  }
-  if (!result->main.optimization.found_feasible) {
-    std::fprintf(stderr, "%s: error: no candidate met the stability conditions and simulated "
-                         "successfully\n", kTool);
-    return cli::kExitVerificationFailed;
   }
   return cli::kExitOk;
 }
@@ -263,7 +300,9 @@ std::function<int()> add_run_command(CLI::App& app, const std::string& command) 
   sub->add_option("--local", flags->local, "local: LN_BOBYQA | LN_SBPLX | LN_COBYLA | none");
   sub->add_option("--refine", flags->refine, "Ceres refinement: central | ridders | none");
   sub->add_option("--max-evals", flags->max_evals, "objective calls over all stages (default 100)");
-  sub->add_option("--max-time", flags->max_time, "wall-time limit in s (0 = none)");
+  sub->add_option("--max-time", flags->max_time,
+                  "wall-time limit in s for the whole run: optimisation, profiles, validation (0 = "
+                  "none)");
   sub->add_option("--seed", flags->seed, "seed of NLopt's generator (default 1)");
   sub->add_option("--threads", flags->threads, "threads per candidate (default: all cores)");
   sub->add_option("--checkpoint", flags->checkpoint, "JSON-lines file of every evaluation");
@@ -275,6 +314,19 @@ std::function<int()> add_run_command(CLI::App& app, const std::string& command) 
   sub->add_flag("--waive-osp", flags->waive_osp,
                 "tune although G_P can never be OSP (type 2); flagged in every output");
   sub->add_flag("--no-pid-baseline", flags->no_pid, "skip tuning the PID baseline");
+  sub->add_flag("--no-validation", flags->no_validation,
+                "skip the held-out validation runs and the step responses");
+  sub->add_option("--cost", flags->cost,
+                  "IAE term of the cost: sum (default: sum of the joints' IAE over the reference's "
+                  "sum) | mean_joint_ratio (mean of per-joint IAE ratios)");
+  sub->add_option("--joint-weights", flags->joint_weights,
+                  "--cost sum: per-joint weights w1,...,wm, each [0, 1e6] (default all 1)");
+  sub->add_option("--require", flags->requirements,
+                  "requirement every candidate must meet on every variant, repeatable, replaces "
+                  "the default (sink<=reference): KIND[J]<=BOUND with KIND sink | peak_torque | "
+                  "saturated_fraction | windup | max_error | overshoot | settling_time, e.g. "
+                  "peak_torque[2]<=20; 'none' for no requirement")
+      ->take_all();
   return [flags, sub, command]() { return run_tune(*flags, *sub, command); };
 }
 

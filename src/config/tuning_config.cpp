@@ -127,6 +127,53 @@ Status read_scenario(const TableReader& t, TuningScenario* ts) {
   return Status::Ok();
 }
 
+/// One [[tune.requirement]]: kind, joint, bound (a number or "reference"), floor, slack,
+/// settling_band, scenario.
+Status read_requirement(const TableReader& t, Requirement* r) {
+  std::string kind;
+  ERMCSI_RETURN_IF_ERROR(t.get_string("kind", &kind));
+  if (kind.empty()) return t.error_at("kind", "every [[tune.requirement]] needs a kind");
+  auto k = parse_requirement_kind(kind, t.field("kind"));
+  if (!k) return k.error();
+  r->kind = *k;
+  if (r->kind == RequirementKind::kSink) r->floor = 0.005;
+  ERMCSI_RETURN_IF_ERROR(t.get_int("joint", &r->joint));
+  if (t.has("bound")) {
+    std::string word;
+    if (t.get_string("bound", &word).ok()) {
+      if (word != "reference")
+        return t.error_at("bound", "value '" + word + "' is not a number in [0, inf) or 'reference'");
+    } else {
+      double b = 0;
+      ERMCSI_RETURN_IF_ERROR(t.get_number("bound", &b));
+      r->bound = b;
+    }
+  }
+  ERMCSI_RETURN_IF_ERROR(t.get_number("floor", &r->floor));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("slack", &r->slack));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("settling_band", &r->settling_band));
+  ERMCSI_RETURN_IF_ERROR(t.get_string("scenario", &r->scenario));
+  return Status::Ok();
+}
+
+Status read_cost(const TableReader& t, CostWeights* w) {
+  ERMCSI_RETURN_IF_ERROR(t.get_number("iae", &w->iae));
+  if (t.has("iae_form")) {
+    std::string s;
+    ERMCSI_RETURN_IF_ERROR(t.get_string("iae_form", &s));
+    auto f = parse_iae_form(s, t.field("iae_form"));
+    if (!f) return f.error();
+    w->iae_form = *f;
+  }
+  ERMCSI_RETURN_IF_ERROR(t.get_number_or_list("joint_weights", &w->joint_weights));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("sink", &w->sink));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("windup", &w->windup));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("effort", &w->effort));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("sink_floor", &w->sink_floor));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("windup_floor", &w->windup_floor));
+  return Status::Ok();
+}
+
 }  // namespace
 
 Expected<TuningConfig> load_tuning_config(const std::string& path) {
@@ -210,15 +257,19 @@ Expected<TuningConfig> load_tuning_config(const std::string& path) {
     }
     std::optional<TableReader> cost, opt, sim;
     ERMCSI_RETURN_IF_ERROR(t.get_table("cost", &cost));
-    if (cost) {
-      CostWeights& w = c.problem.weights;
-      ERMCSI_RETURN_IF_ERROR(cost->get_number("iae", &w.iae));
-      ERMCSI_RETURN_IF_ERROR(cost->get_number("sink", &w.sink));
-      ERMCSI_RETURN_IF_ERROR(cost->get_number("windup", &w.windup));
-      ERMCSI_RETURN_IF_ERROR(cost->get_number("effort", &w.effort));
-      ERMCSI_RETURN_IF_ERROR(cost->get_number("sink_floor", &w.sink_floor));
-      ERMCSI_RETURN_IF_ERROR(cost->get_number("windup_floor", &w.windup_floor));
+    if (cost) ERMCSI_RETURN_IF_ERROR(read_cost(*cost, &c.problem.weights));
+    std::vector<TableReader> reqs;
+    ERMCSI_RETURN_IF_ERROR(t.get_table_array("requirement", &reqs));
+    if (t.has("requirement")) {
+      c.problem.requirements.clear();
+      for (const auto& rt : reqs) {
+        Requirement r;
+        ERMCSI_RETURN_IF_ERROR(read_requirement(rt, &r));
+        c.problem.requirements.push_back(r);
+      }
     }
+    ERMCSI_RETURN_IF_ERROR(t.get_number("profile_step", &c.run.profile_step));
+    ERMCSI_RETURN_IF_ERROR(t.get_number("profile_tolerance", &c.run.profile_tolerance));
     ERMCSI_RETURN_IF_ERROR(t.get_table("optimizer", &opt));
     if (opt) ERMCSI_RETURN_IF_ERROR(read_optimizer(*opt, &c.run.optimizer));
     ERMCSI_RETURN_IF_ERROR(t.get_table("simulator", &sim));

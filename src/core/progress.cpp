@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ermcsi {
@@ -60,6 +61,64 @@ void ProgressLine::finish() {
   }
   drawn_ = false;
   started_ = false;
+  last_width_ = 0;
+}
+
+ProgressBoard::ProgressBoard(bool enabled, double min_interval)
+    : enabled_(enabled),
+      min_interval_(min_interval),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_ - std::chrono::hours(1)) {}
+ProgressBoard::~ProgressBoard() { finish(); }
+
+std::string ProgressBoard::compose(double elapsed_seconds) const {
+  std::string line;
+  for (const auto& [name, text] : channels_)
+    line += (line.empty() ? "" : " | ") + name + " " + text;
+  return line + "  elapsed " + format_duration(elapsed_seconds);
+}
+
+void ProgressBoard::set(const std::string& channel, const std::string& text, bool force) {
+  if (!enabled_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = std::find_if(channels_.begin(), channels_.end(),
+                         [&](const auto& c) { return c.first == channel; });
+  if (it == channels_.end())
+    channels_.emplace_back(channel, text);
+  else
+    it->second = text;
+  draw_locked(force);
+}
+
+void ProgressBoard::clear(const std::string& channel) {
+  if (!enabled_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  channels_.erase(std::remove_if(channels_.begin(), channels_.end(),
+                                 [&](const auto& c) { return c.first == channel; }),
+                  channels_.end());
+  draw_locked(true);
+}
+
+void ProgressBoard::draw_locked(bool force) {
+  const auto now = std::chrono::steady_clock::now();
+  if (!force && std::chrono::duration<double>(now - last_).count() < min_interval_) return;
+  last_ = now;
+  std::string line = compose(std::chrono::duration<double>(now - start_).count());
+  const std::size_t width = line.size();
+  if (width < last_width_) line.append(last_width_ - width, ' ');
+  last_width_ = width;
+  std::fprintf(stderr, "\r%s", line.c_str());
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void ProgressBoard::finish() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (drawn_) {
+    std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+  drawn_ = false;
   last_width_ = 0;
 }
 

@@ -13,6 +13,7 @@ ermcsi_stage(report
     design_report.cpp
     filter_report.cpp
     tuning_report.cpp
+    tuning_report_sections.cpp
     simulation_report.cpp
     robot_report.cpp
   DEPS ${report_deps})

@@ -46,6 +46,7 @@ std::string checkpoint_record_line(const CheckpointRecord& r) {
   for (double v : r.eval.residuals) res.push_back(number_or_null(v));
   j["residuals"] = std::move(res);
   j["reason"] = r.eval.reason;
+  if (r.eval.violation > 0) j["violation"] = r.eval.violation;
   return j.dump();
 }
 
@@ -92,6 +93,7 @@ Expected<std::vector<CheckpointRecord>> read_checkpoint(const std::string& path,
         r.eval.residuals.push_back(v.is_null() ? std::numeric_limits<double>::quiet_NaN()
                                                : v.get<double>());
       r.eval.reason = j.at("reason").get<std::string>();
+      r.eval.violation = j.value("violation", 0.0);
       records.push_back(std::move(r));
     } catch (const std::exception& e) {
       const bool last = i + 1 == lines.size();

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <nlopt.hpp>
 #include <unistd.h>
 
@@ -130,22 +131,27 @@ class Evaluator {
  public:
   Evaluator(const ParameterSpace& space, const Objective& objective,
             const OptimizerOptions& options, OptimizationResult* result,
-            std::map<std::vector<double>, Evaluation> replay, CheckpointWriter* writer)
+            std::map<std::vector<double>, Evaluation> replay, CheckpointWriter* writer,
+            ThreadPool* pool)
       : space_(space),
         objective_(objective),
         options_(options),
         result_(result),
         replay_(std::move(replay)),
         writer_(writer),
-        pool_(options.threads),
-        start_(Clock::now()),
-        progress_(options.progress && isatty(STDERR_FILENO) == 1) {}
+        own_pool_(pool ? nullptr : std::make_unique<ThreadPool>(options.threads)),
+        pool_(pool ? pool : own_pool_.get()),
+        start_(options.time_origin ? *options.time_origin : Clock::now()),
+        progress_(options.progress && !options.progress_board && isatty(STDERR_FILENO) == 1) {}
 
-  void begin_stage(int stage, long budget, const std::string& label) {
+  /// `keep_residuals`: the stage needs the residual vector of every point it evaluates (the
+  /// least-squares refinement); other stages keep it only for a new best point.
+  void begin_stage(int stage, long budget, const std::string& label, bool keep_residuals) {
     stage_ = stage;
     stage_budget_ = budget;
     stage_evals_ = 0;
     label_ = label;
+    keep_residuals_ = keep_residuals;
   }
   long stage_evals() const { return stage_evals_; }
 
@@ -167,43 +173,13 @@ class Evaluator {
     std::vector<double> u = u_in;
     for (double& v : u) v = std::clamp(v, 0.0, 1.0);
     const std::vector<double> x = space_.from_unit(u);
-    Evaluation eval;
     bool cached = false;
-    const std::string why = objective_.precheck(x);
-    if (!why.empty()) {
-      eval.status = EvalStatus::kRejected;
-      eval.reason = why;
-    } else if (auto it = cache_.find(u); it != cache_.end()) {
-      eval = it->second;
-      cached = true;
-      ++result_->cache_hits;
-    } else if (auto rit = replay_.find(u); rit != replay_.end()) {
-      eval = rit->second;
-      cache_.emplace(u, eval);
-      cached = true;
-      ++result_->replayed;
-    } else {
-      eval = compute(x);
-      cache_.emplace(u, eval);
-      ++result_->computed;
-      if (writer_ && writer_->is_open()) {
-        const Status st = writer_->append({result_->stages[stage_].name, u, x, eval});
-        if (!st.ok()) stop_error_ = "checkpoint write failed: " + st.message();
-      }
-    }
+    Evaluation eval = lookup(u, x, &cached);
     ++result_->evaluations;
     ++stage_evals_;
     if (eval.status == EvalStatus::kRejected) ++result_->rejected;
     if (eval.status == EvalStatus::kInfeasible) ++result_->infeasible;
-    if (eval.status == EvalStatus::kOk) {
-      worst_ = std::max(worst_, eval.cost);
-      if (!result_->found_feasible || eval.cost < result_->best_eval.cost) {
-        result_->found_feasible = true;
-        result_->best_eval = eval;
-        result_->best_unit = u;
-        result_->best_x = x;
-      }
-    }
+    record(eval, u, x);
     TraceEntry t;
     t.index = result_->evaluations - 1;
     t.stage = stage_;
@@ -212,37 +188,108 @@ class Evaluator {
     t.best = result_->found_feasible ? result_->best_eval.cost : kInf;
     t.cached = cached;
     result_->trace.push_back(t);
-    if (progress_.enabled()) {
-      progress_.update(label_, result_->evaluations, options_.max_evals,
-                       result_->found_feasible
-                           ? fmt::format("best {:.6g}", result_->best_eval.cost)
-                           : std::string("no feasible point yet"));
-    }
+    show_progress();
     return eval;
   }
 
-  /// What NLopt sees: the cost, or a penalty above every feasible cost seen so far.
+  /// What NLopt sees: the cost, or a penalty above every feasible cost seen so far. A
+  /// candidate that only violates requirements by v gets the fraction v/(1 + v) of the full
+  /// penalty of a rejected or failed one, so the search can tell "nearly feasible" from "far".
   double nlopt_value(const Evaluation& e) const {
     if (e.status == EvalStatus::kOk) return e.cost;
-    if (!std::isfinite(worst_)) return options_.penalty_cost;
-    return worst_ + options_.penalty_margin * std::max(1.0, std::abs(worst_));
+    const double share = e.violation > 0 ? e.violation / (1.0 + e.violation) : 1.0;
+    if (!std::isfinite(worst_)) return options_.penalty_cost * (0.5 + 0.5 * share);
+    return worst_ + options_.penalty_margin * std::max(1.0, std::abs(worst_)) * share;
   }
 
   void finish_progress() { progress_.finish(); }
 
  private:
+  /// The evaluation of `u`: refused by the pre-check, from the cache or the resumed
+  /// checkpoint, or computed (and checkpointed).
+  Evaluation lookup(const std::vector<double>& u, const std::vector<double>& x, bool* cached) {
+    Evaluation eval;
+    const std::string why = objective_.precheck(x);
+    if (!why.empty()) {
+      eval.status = EvalStatus::kRejected;
+      eval.reason = why;
+      return eval;
+    }
+    // A point stored without its residuals is computed again where they are needed.
+    const auto usable = [&](const Evaluation& e) {
+      return !keep_residuals_ || e.status != EvalStatus::kOk || !e.residuals.empty();
+    };
+    if (auto it = cache_.find(u); it != cache_.end() && usable(it->second)) {
+      *cached = true;
+      ++result_->cache_hits;
+      return it->second;
+    }
+    if (auto rit = replay_.find(u); rit != replay_.end() && usable(rit->second)) {
+      cache_[u] = rit->second;
+      *cached = true;
+      ++result_->replayed;
+      return rit->second;
+    }
+    eval = compute(x);
+    ++result_->computed;
+    // Residual vectors are large (one per 10 ms, joint and task): stored only where a later
+    // stage can use them.
+    const bool improves = eval.status == EvalStatus::kOk &&
+                          (!result_->found_feasible || eval.cost < result_->best_eval.cost);
+    Evaluation stored = eval;
+    if (!keep_residuals_ && !improves) stored.residuals.clear();
+    cache_[u] = stored;
+    if (writer_ && writer_->is_open()) {
+      const Status st = writer_->append({result_->stages[stage_].name, u, x, stored});
+      if (!st.ok()) stop_error_ = "checkpoint write failed: " + st.message();
+    }
+    return eval;
+  }
+
+  /// Updates the best feasible point and the closest infeasible one.
+  void record(const Evaluation& eval, const std::vector<double>& u, const std::vector<double>& x) {
+    if (eval.status == EvalStatus::kOk) {
+      worst_ = std::max(worst_, eval.cost);
+      if (!result_->found_feasible || eval.cost < result_->best_eval.cost) {
+        result_->found_feasible = true;
+        result_->best_eval = eval;
+        result_->best_unit = u;
+        result_->best_x = x;
+      }
+    } else if (eval.violation > 0 &&
+               (!result_->closest_x || eval.violation < result_->closest_eval.violation)) {
+      result_->closest_x = x;
+      result_->closest_eval = eval;
+      result_->closest_eval.residuals.clear();
+    }
+  }
+
+  void show_progress() {
+    if (!progress_.enabled() && !(options_.progress && options_.progress_board)) return;
+    const std::string best = result_->found_feasible
+                                 ? fmt::format("best {:.6g}", result_->best_eval.cost)
+                                 : std::string("no feasible point yet");
+    if (progress_.enabled()) {
+      progress_.update(options_.progress_label + " " + label_, result_->evaluations, options_.max_evals, best);
+      return;
+    }
+    options_.progress_board->set(options_.progress_label,
+                                 fmt::format("{} {}/{} {}", label_, result_->evaluations,
+                                             options_.max_evals, best));
+  }
+
   Evaluation compute(const std::vector<double>& x) {
     const int n = objective_.num_tasks();
     std::vector<TaskOutcome> outcomes(static_cast<std::size_t>(std::max(0, n)));
-    pool_.run(n, [&](int i) {
+    pool_->run(n, [&](int i) {
       try {
         outcomes[static_cast<std::size_t>(i)] = objective_.evaluate_task(x, i);
       } catch (const std::exception& e) {
-        outcomes[static_cast<std::size_t>(i)] = TaskOutcome{false, e.what(), {}, {}};
+        outcomes[static_cast<std::size_t>(i)] = TaskOutcome{false, e.what(), {}, {}, 0.0, {}};
       } catch (...) {
-        outcomes[static_cast<std::size_t>(i)] = TaskOutcome{false, "unknown exception", {}, {}};
+        outcomes[static_cast<std::size_t>(i)] = TaskOutcome{false, "unknown exception", {}, {}, 0.0, {}};
       }
-    });
+    }, objective_.task_order());
     Evaluation eval;
     for (int i = 0; i < n; ++i) {
       if (!outcomes[static_cast<std::size_t>(i)].ok) {
@@ -254,7 +301,7 @@ class Evaluator {
     try {
       eval = objective_.combine(x, outcomes);
     } catch (const std::exception& e) {
-      eval = Evaluation{EvalStatus::kInfeasible, kInf, {}, e.what()};
+      eval = Evaluation{EvalStatus::kInfeasible, kInf, {}, e.what(), 0.0};
     }
     if (eval.status == EvalStatus::kOk && !std::isfinite(eval.cost)) {
       eval.status = EvalStatus::kInfeasible;
@@ -270,13 +317,15 @@ class Evaluator {
   OptimizationResult* result_;
   std::map<std::vector<double>, Evaluation> cache_, replay_;
   CheckpointWriter* writer_;
-  ThreadPool pool_;
+  std::unique_ptr<ThreadPool> own_pool_;
+  ThreadPool* pool_;
   Clock::time_point start_;
   int stage_ = 0;
   long stage_budget_ = 0, stage_evals_ = 0;
   std::string label_;
   double worst_ = -kInf;
   std::string stop_error_;
+  bool keep_residuals_ = false;
   ProgressLine progress_;
 };
 
@@ -500,7 +549,7 @@ std::vector<long> split_budget(long remaining, const OptimizerOptions& o) {
 }  // namespace
 
 Expected<OptimizationResult> optimize(const ParameterSpace& space, const Objective& objective,
-                                      const OptimizerOptions& options) {
+                                      const OptimizerOptions& options, ThreadPool* pool) {
   ERMCSI_RETURN_IF_ERROR(options.Validate());
   if (objective.num_tasks() < 1)
     return invalid_input("scenarios: the objective has no tasks (empty scenario set)");
@@ -525,7 +574,7 @@ Expected<OptimizationResult> optimize(const ParameterSpace& space, const Objecti
     }
   }
 
-  Evaluator ev(space, objective, options, &result, std::move(replay), &writer);
+  Evaluator ev(space, objective, options, &result, std::move(replay), &writer, pool);
   const int n = space.size();
   const std::vector<long> budgets = split_budget(options.max_evals - 1, options);
 
@@ -539,7 +588,7 @@ Expected<OptimizationResult> optimize(const ParameterSpace& space, const Objecti
     st.x_before = result.found_feasible ? result.best_x : result.start_x;
     result.stages.push_back(st);
     const int index = static_cast<int>(result.stages.size()) - 1;
-    ev.begin_stage(index, budget, "tune " + name);
+    ev.begin_stage(index, budget, name, name == "refine");
     const auto s0 = Clock::now();
     const std::string pre = ev.stop_reason();
     std::string reason =

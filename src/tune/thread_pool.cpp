@@ -5,7 +5,8 @@
 namespace ermcsi {
 
 ThreadPool::ThreadPool(int threads) : threads_(std::max(1, threads)) {
-  for (int i = 1; i < threads_; ++i) workers_.emplace_back([this] { worker(); });
+  if (threads_ > 1)
+    for (int i = 0; i < threads_; ++i) workers_.emplace_back([this] { worker(); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -21,57 +22,39 @@ int ThreadPool::hardware_threads() {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-void ThreadPool::drain() {
-  // Called with the lock released; claims indices one at a time.
-  for (;;) {
-    int index;
-    const std::function<void(int)>* job;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (job_ == nullptr || next_ >= total_) return;
-      index = next_++;
-      job = job_;
-    }
-    (*job)(index);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (++finished_ == total_) done_.notify_all();
-    }
-  }
-}
-
 void ThreadPool::worker() {
-  long seen = 0;
+  std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
-    }
-    drain();
+    wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+    if (stop_) return;
+    Batch* b = queue_.front();
+    const int k = b->next++;
+    if (b->next == b->total) queue_.pop_front();
+    const int index = b->order ? (*b->order)[static_cast<std::size_t>(k)] : k;
+    const std::function<void(int)>* fn = b->fn;
+    lock.unlock();
+    (*fn)(index);
+    lock.lock();
+    if (++b->finished == b->total) done_.notify_all();
   }
 }
 
-void ThreadPool::run(int n, const std::function<void(int)>& fn) {
+void ThreadPool::run(int n, const std::function<void(int)>& fn, const std::vector<int>& order) {
   if (n <= 0) return;
-  if (threads_ == 1 || n == 1) {
-    for (int i = 0; i < n; ++i) fn(i);
+  const std::vector<int>* ord =
+      order.size() == static_cast<std::size_t>(n) ? &order : nullptr;
+  if (threads_ == 1) {
+    for (int k = 0; k < n; ++k) fn(ord ? (*ord)[static_cast<std::size_t>(k)] : k);
     return;
   }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    job_ = &fn;
-    next_ = 0;
-    total_ = n;
-    finished_ = 0;
-    ++generation_;
-  }
-  wake_.notify_all();
-  drain();
+  Batch batch;
+  batch.fn = &fn;
+  batch.order = ord;
+  batch.total = n;
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return finished_ == total_; });
-  job_ = nullptr;
+  queue_.push_back(&batch);
+  wake_.notify_all();
+  done_.wait(lock, [&] { return batch.finished == batch.total; });
 }
 
 }  // namespace ermcsi

@@ -7,6 +7,7 @@
 
 #include "ermcsi/core/checks.h"
 #include "ermcsi/core/limits.h"
+#include "ermcsi/sim/step_info.h"
 #include "ermcsi/tune/thread_pool.h"
 #include "ermcsi/verify/paper_filters.h"
 #include "ermcsi/verify/passivity.h"
@@ -34,8 +35,28 @@ std::string TuningScenario::label() const {
   return duration ? fmt::format("{} ({} s)", scenario, format_number(*duration)) : scenario;
 }
 
-Status CostWeights::Validate() const {
+Expected<IaeForm> parse_iae_form(const std::string& text, const std::string& field) {
+  if (text == "sum") return IaeForm::kSum;
+  if (text == "mean_joint_ratio") return IaeForm::kMeanJointRatio;
+  return invalid_input(fmt::format(
+      "{}: value '{}' is not one of the allowed values sum, mean_joint_ratio", field, text));
+}
+std::string to_string(IaeForm f) { return f == IaeForm::kSum ? "sum" : "mean_joint_ratio"; }
+
+Status CostWeights::Validate(int dof) const {
   ERMCSI_RETURN_IF_ERROR(require_in_range("cost.iae", iae, 0.0, 1e6));
+  if (!joint_weights.empty()) {
+    if (static_cast<int>(joint_weights.size()) != dof)
+      return invalid_input(fmt::format("cost.joint_weights: {} values, but the robot has {} joints",
+                                       joint_weights.size(), dof));
+    double total = 0;
+    for (std::size_t j = 0; j < joint_weights.size(); ++j) {
+      ERMCSI_RETURN_IF_ERROR(require_in_range(fmt::format("cost.joint_weights[{}]", j + 1),
+                                              joint_weights[j], 0.0, 1e6));
+      total += joint_weights[j];
+    }
+    if (total <= 0.0) return invalid_input("cost.joint_weights: every weight is 0");
+  }
   ERMCSI_RETURN_IF_ERROR(require_in_range("cost.sink", sink, 0.0, 1e6));
   ERMCSI_RETURN_IF_ERROR(require_in_range("cost.windup", windup, 0.0, 1e6));
   ERMCSI_RETURN_IF_ERROR(require_in_range("cost.effort", effort, 0.0, 1e6));
@@ -314,7 +335,12 @@ Status TuningProblem::Validate() const {
         ERMCSI_RETURN_IF_ERROR(require_in_range(g + ".torque_scale", *var.torque_scale, 0.0, 10.0, true));
     }
   }
-  ERMCSI_RETURN_IF_ERROR(weights.Validate());
+  ERMCSI_RETURN_IF_ERROR(weights.Validate(dof));
+  std::vector<std::string> scenario_names;
+  for (const auto& ts : scenarios) scenario_names.push_back(ts.scenario);
+  for (std::size_t r = 0; r < requirements.size(); ++r)
+    ERMCSI_RETURN_IF_ERROR(
+        requirements[r].Validate(dof, scenario_names, fmt::format("requirements[{}]", r + 1)));
   ERMCSI_RETURN_IF_ERROR(require_in_range("residual_interval", residual_interval, 0.0, 1.0, true));
   ERMCSI_RETURN_IF_ERROR(require_in_range("max_steps_factor", max_steps_factor, 1.5, 1e4));
   ERMCSI_RETURN_IF_ERROR(require_in_range("max_sim_seconds", max_sim_seconds, 0.0, kInf, false, true));
@@ -334,20 +360,14 @@ TuningProblem TuningProblem::paper_default(ControllerKind kind) {
     default: free = {"alpha", "beta", "d"}; break;
   }
   for (const auto& n : free) p.parameters.push_back(*default_parameter(kind, n, p.base));
-  // 4 s = two periods of the square wave: the adaptation transient, the strict-limit sink and
-  // the noise response all show within it (issue 5: shorter windows are the honest lever; the
-  // noise variants, restarted every 10 ms, cost 80 % of a candidate).
-  const double window = 4.0;
-  TuningScenario normal{"paper-normal", window, {}, Aggregation::kMean, 1.0};
+  // Full length: the paper's claims, the sink and the held-out runs are all over 20 s, and
+  // the adaptation keeps changing the error after the first periods.
+  TuningScenario normal{"paper-normal", std::nullopt, {}, Aggregation::kMean, 1.0};
   normal.variants = {ScenarioVariant{"nominal", std::nullopt, std::nullopt, std::nullopt},
                      ScenarioVariant{"payload 1.5 kg", 1.5, std::nullopt, std::nullopt}};
-  TuningScenario noise{"paper-noise", window, {}, Aggregation::kMean, 1.0};
-  noise.variants = {ScenarioVariant{"noise seed 1", std::nullopt, std::nullopt, 1},
-                    ScenarioVariant{"noise seed 2", std::nullopt, std::nullopt, 2}};
   p.scenarios = {normal,
-                 TuningScenario{"paper-strict", window, {}, Aggregation::kMean, 1.0},
-                 TuningScenario{"paper-strict-slow", window, {}, Aggregation::kMean, 1.0},
-                 noise};
+                 TuningScenario{"paper-strict", std::nullopt, {}, Aggregation::kMean, 1.0},
+                 TuningScenario{"paper-strict-slow", std::nullopt, {}, Aggregation::kMean, 1.0}};
   return p;
 }
 
@@ -392,15 +412,33 @@ Expected<SimulationResult> TuningObjective::simulate_on(const Scenario& scenario
   return run;
 }
 
+bool VariantOutcome::requirements_met() const {
+  return std::all_of(checks.begin(), checks.end(), [](const RequirementCheck& c) { return c.met(); });
+}
+
+namespace {
+/// The IAE term of the variant cost (IaeForm).
+double iae_term(const CostWeights& w, const Metrics& m, const Metrics& ref) {
+  const std::size_t n = m.iae.size();
+  double s = 0;
+  if (w.iae_form == IaeForm::kMeanJointRatio) {
+    for (std::size_t i = 0; i < n; ++i) s += m.iae[i] / std::max(ref.iae[i], 1e-300);
+    return s / static_cast<double>(n);
+  }
+  double sr = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wi = w.joint_weights.empty() ? 1.0 : w.joint_weights[i];
+    s += wi * m.iae[i];
+    sr += wi * ref.iae[i];
+  }
+  return s / std::max(sr, 1e-300);
+}
+}  // namespace
+
 double TuningObjective::variant_cost(const Metrics& m, const Metrics& ref) const {
   const CostWeights& w = problem_.weights;
   double c = 0;
-  if (w.iae > 0) {
-    double s = 0;
-    for (std::size_t i = 0; i < m.iae.size(); ++i)
-      s += m.iae[i] / std::max(ref.iae[i], 1e-300);
-    c += w.iae * s / static_cast<double>(m.iae.size());
-  }
+  if (w.iae > 0) c += w.iae * iae_term(w, m, ref);
   if (w.sink > 0) c += w.sink * m.max_sink_theta1 / std::max(ref.max_sink_theta1, w.sink_floor);
   if (w.windup > 0)
     c += w.windup * std::abs(m.kf_norm_slope_last_third) /
@@ -414,6 +452,53 @@ double TuningObjective::variant_cost(const Metrics& m, const Metrics& ref) const
     c += w.effort * e / std::max(er, 1e-300);
   }
   return c;
+}
+
+Expected<std::vector<std::vector<StepEnvelope>>> TuningObjective::step_envelopes(
+    const SimulationResult& run, const Scenario& scenario) const {
+  std::vector<std::vector<StepEnvelope>> out(problem_.requirements.size());
+  for (std::size_t r = 0; r < problem_.requirements.size(); ++r) {
+    const Requirement& req = problem_.requirements[r];
+    if (!requirement_needs_steps(req.kind)) continue;
+    StepInfoOptions o;
+    o.settling_band = req.settling_band;
+    auto joints = trajectory_step_response(run.trajectory, scenario.reference, o);
+    if (!joints) return joints.error();
+    for (const JointStepResponse& j : *joints) {
+      StepEnvelope e;
+      e.overshoot_percent = j.summary.max_overshoot_percent;
+      // A step that never settles counts as settling over its whole window.
+      double longest = 0;
+      for (const auto& s : j.steps) longest = std::max(longest, s.step.end_time - s.step.start_time);
+      e.settling_time = j.summary.settled == j.summary.steps && j.summary.max_settling_time
+                            ? *j.summary.max_settling_time
+                            : longest;
+      out[r].push_back(e);
+    }
+  }
+  return out;
+}
+
+Expected<std::vector<RequirementCheck>> TuningObjective::check_requirements(
+    int task, const SimulationResult& run) const {
+  const Task& t = tasks_[static_cast<std::size_t>(task)];
+  std::vector<std::vector<StepEnvelope>> steps;
+  if (needs_steps_) {
+    auto e = step_envelopes(run, t.sim_scenario);
+    if (!e) return e.error();
+    steps = std::move(*e);
+  }
+  std::vector<RequirementCheck> out;
+  const std::string& name = problem_.scenarios[static_cast<std::size_t>(t.scenario)].scenario;
+  for (std::size_t r = 0; r < problem_.requirements.size(); ++r) {
+    const Requirement& req = problem_.requirements[r];
+    if (!req.scenario.empty() && req.scenario != name) continue;
+    const bool s = requirement_needs_steps(req.kind);
+    auto c = check_requirement(req, run.metrics, t.start, s ? &steps[r] : nullptr,
+                               s ? &t.start_steps[r] : nullptr);
+    out.insert(out.end(), c.begin(), c.end());
+  }
+  return out;
 }
 
 double TuningObjective::aggregate(const std::vector<double>& variant_costs) const {
@@ -436,17 +521,36 @@ double TuningObjective::aggregate(const std::vector<double>& variant_costs) cons
   return num / den;
 }
 
+namespace {
+/// Whether two specifications simulate the same controller (kind and every parameter it uses).
+bool same_parameters(const ControllerSpec& a, const ControllerSpec& b) {
+  const FilterParameters &f = a.filters, &g = b.filters;
+  return a.kind == b.kind && a.d == b.d && f.alpha == g.alpha && f.beta == g.beta &&
+         f.eps == g.eps && f.eps0 == g.eps0 && f.gamma == g.gamma && f.tau == g.tau &&
+         a.kp == b.kp && a.ki == b.ki && a.kd == b.kd && a.anti_windup == b.anti_windup &&
+         !a.g_p && !b.g_p;
+}
+}  // namespace
+
 Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningProblem& problem,
                                                                    int threads) {
+  ThreadPool pool(threads);
+  return create(problem, pool);
+}
+
+Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningProblem& problem,
+                                                                   ThreadPool& pool) {
   ERMCSI_RETURN_IF_ERROR(problem.Validate());
   auto obj = std::shared_ptr<TuningObjective>(new TuningObjective());
   obj->problem_ = problem;
   obj->space_ = *ParameterSpace::make(problem.parameters);
   obj->sim_ = problem.sim;
-  obj->sim_.record_trajectory = false;
   obj->sim_.check_convergence = false;
   obj->sim_.residual_interval = problem.residual_interval;
   obj->sim_.max_wall_seconds = problem.max_sim_seconds;
+  for (const auto& r : problem.requirements) obj->needs_steps_ |= requirement_needs_steps(r.kind);
+  // Step-response requirements are read off the 1 ms trajectory, so only then is it recorded.
+  obj->sim_.record_trajectory = obj->needs_steps_;
   const RobotModel* robot = problem.robot ? &*problem.robot : nullptr;
   for (std::size_t s = 0; s < problem.scenarios.size(); ++s) {
     const auto& ts = problem.scenarios[s];
@@ -461,14 +565,30 @@ Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningP
       obj->tasks_.push_back({static_cast<int>(s), v.name, *sc, {}});
     }
   }
-  // The reference runs: the normalisers of every variant cost.
+  // The reference runs: the normalisers of every variant cost; and the start point's runs, the
+  // bounds of relative requirements, when the start is not the reference.
   const ControllerSpec ref = ControllerSpec::paper(problem.reference_controller);
-  std::vector<Expected<SimulationResult>> runs(obj->tasks_.size(), Error{});
-  ThreadPool pool(threads);
-  pool.run(static_cast<int>(obj->tasks_.size()), [&](int t) {
-    runs[static_cast<std::size_t>(t)] = obj->simulate_on(
-        obj->tasks_[static_cast<std::size_t>(t)].sim_scenario, ref, obj->sim_options(0));
+  const ControllerSpec start = obj->spec_for(obj->space_.start());
+  const bool separate_start = !same_parameters(start, ref) && !problem.requirements.empty();
+  const int n = static_cast<int>(obj->tasks_.size());
+  std::vector<Expected<SimulationResult>> runs(obj->tasks_.size() * (separate_start ? 2 : 1),
+                                               Error{});
+  pool.run(static_cast<int>(runs.size()), [&](int k) {
+    runs[static_cast<std::size_t>(k)] = obj->simulate_on(
+        obj->tasks_[static_cast<std::size_t>(k % n)].sim_scenario, k < n ? ref : start,
+        obj->sim_options(0));
   });
+  for (int t = n; t < static_cast<int>(runs.size()); ++t) {
+    auto& task = obj->tasks_[static_cast<std::size_t>(t - n)];
+    if (!runs[static_cast<std::size_t>(t)])
+      return numerical_failure(fmt::format("the start point of {} failed on {}: {}",
+                                           to_string(problem.controller), task.sim_scenario.name,
+                                           runs[static_cast<std::size_t>(t)].message()));
+    task.start = runs[static_cast<std::size_t>(t)]->metrics;
+    auto steps = obj->step_envelopes(*runs[static_cast<std::size_t>(t)], task.sim_scenario);
+    if (!steps) return steps.error();
+    task.start_steps = std::move(*steps);
+  }
   double total_weight = 0;
   for (const auto& ts : problem.scenarios) total_weight += ts.weight;
   for (std::size_t t = 0; t < obj->tasks_.size(); ++t) {
@@ -478,7 +598,14 @@ Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningP
           "reference controller {} at the paper's parameters failed on {}: {}",
           to_string(problem.reference_controller), task.sim_scenario.name, runs[t].message()));
     task.reference = runs[t]->metrics;
+    if (!separate_start) {
+      task.start = task.reference;
+      auto steps = obj->step_envelopes(*runs[t], task.sim_scenario);
+      if (!steps) return steps.error();
+      task.start_steps = std::move(*steps);
+    }
     task.reference_steps = runs[t]->solver.steps;
+    task.reference_rhs = runs[t]->solver.rhs_evaluations;
     const auto& ts = problem.scenarios[static_cast<std::size_t>(task.scenario)];
     int variants = std::max<int>(1, static_cast<int>(ts.variants.size()));
     const double w = ts.weight / total_weight / variants * problem.weights.iae /
@@ -486,6 +613,12 @@ Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningP
     for (double ise : task.reference.ise)
       obj->residual_scale_.push_back(std::sqrt(problem.residual_interval * w / std::max(ise, 1e-300)));
   }
+  obj->task_order_.resize(obj->tasks_.size());
+  for (std::size_t t = 0; t < obj->tasks_.size(); ++t) obj->task_order_[t] = static_cast<int>(t);
+  std::stable_sort(obj->task_order_.begin(), obj->task_order_.end(), [&](int a, int b) {
+    return obj->tasks_[static_cast<std::size_t>(a)].reference_rhs >
+           obj->tasks_[static_cast<std::size_t>(b)].reference_rhs;
+  });
   return obj;
 }
 
@@ -517,9 +650,20 @@ std::string TuningObjective::precheck(const std::vector<double>& x) const {
 TaskOutcome TuningObjective::evaluate_task(const std::vector<double>& x, int task) const {
   const Task& t = tasks_[static_cast<std::size_t>(task)];
   auto run = simulate_on(t.sim_scenario, spec_for(x), sim_options(t.reference_steps));
-  if (!run) return TaskOutcome{false, run.message(), {}, {}};
+  if (!run) return TaskOutcome{false, run.message(), {}, {}, 0.0, {}};
   TaskOutcome out;
   const Metrics& m = run->metrics;
+  auto checked = check_requirements(task, *run);
+  if (!checked) return TaskOutcome{false, checked.message(), {}, {}, 0.0, {}};
+  const std::vector<RequirementCheck>& checks = *checked;
+  out.violation = total_violation(checks);
+  for (const auto& c : checks)
+    if (!c.met()) {
+      out.violated = fmt::format("{} violated on {} (joint {}): {} > {}", c.requirement,
+                                 t.sim_scenario.name, c.joint, format_number(c.value),
+                                 format_number(c.bound));
+      break;
+    }
   out.values = {variant_cost(m, t.reference), m.max_sink_theta1};
   for (double v : m.iae) out.values.push_back(v);
   const std::size_t joints = m.iae.size();
@@ -540,19 +684,29 @@ Evaluation TuningObjective::combine(const std::vector<double>&,
   for (const auto& t : tasks) {
     costs.push_back(t.values.empty() ? kInf : t.values[0]);
     e.residuals.insert(e.residuals.end(), t.residuals.begin(), t.residuals.end());
+    e.violation += t.violation;
+    if (e.reason.empty() && !t.violated.empty()) e.reason = t.violated;
   }
   e.cost = aggregate(costs);
   if (!std::isfinite(e.cost)) {
     e.status = EvalStatus::kInfeasible;
     e.reason = "non-finite cost";
+    e.violation = 0.0;
+  } else if (e.violation > 0.0) {
+    e.status = EvalStatus::kInfeasible;  // a requirement is a constraint, not a penalty
   }
   return e;
 }
 
 std::vector<VariantOutcome> TuningObjective::evaluate_spec(const ControllerSpec& spec, int threads,
                                                            double* cost) const {
-  std::vector<VariantOutcome> out(tasks_.size());
   ThreadPool pool(threads);
+  return evaluate_spec(spec, pool, cost);
+}
+
+std::vector<VariantOutcome> TuningObjective::evaluate_spec(const ControllerSpec& spec,
+                                                           ThreadPool& pool, double* cost) const {
+  std::vector<VariantOutcome> out(tasks_.size());
   pool.run(static_cast<int>(tasks_.size()), [&](int i) {
     const Task& t = tasks_[static_cast<std::size_t>(i)];
     VariantOutcome& o = out[static_cast<std::size_t>(i)];
@@ -564,10 +718,17 @@ std::vector<VariantOutcome> TuningObjective::evaluate_spec(const ControllerSpec&
       o.cost = kInf;
       return;
     }
+    auto checks = check_requirements(i, *run);
+    if (!checks) {
+      o.failure = checks.message();
+      o.cost = kInf;
+      return;
+    }
     o.ok = true;
     o.metrics = run->metrics;
     o.cost = variant_cost(run->metrics, t.reference);
-  });
+    o.checks = std::move(*checks);
+  }, task_order_);
   if (cost) {
     std::vector<double> costs;
     for (const auto& o : out) costs.push_back(o.cost);

@@ -28,14 +28,22 @@ TEST_CASE("the embedded default is type 1 over alpha, beta, d on the paper set",
   CHECK(c.problem.parameters[0].scale == ParameterScale::kLog);
   CHECK(c.problem.parameters[2].name == "d");
   CHECK(c.problem.parameters[2].scale == ParameterScale::kLinear);
-  // Noise and payload variants are part of the default set (issue 5).
-  bool noise = false, payload = false;
+  // Full-length paper runs with a payload variant; the noise runs are held out for validation.
+  bool noise = false, payload = false, held_out_noise = false;
   for (const auto& s : c.problem.scenarios) {
     noise = noise || s.scenario == "paper-noise";
+    CHECK_FALSE(s.duration.has_value());
     for (const auto& v : s.variants) payload = payload || v.payload.has_value();
   }
-  CHECK(noise);
+  for (const auto& s : c.run.validation) held_out_noise = held_out_noise || s.scenario == "paper-noise";
+  CHECK_FALSE(noise);
+  CHECK(held_out_noise);
   CHECK(payload);
+  // The cost adds the joints' IAE; the sink is a requirement, not a weight.
+  CHECK(c.problem.weights.iae_form == IaeForm::kSum);
+  REQUIRE(c.problem.requirements.size() == 1);
+  CHECK(c.problem.requirements[0].kind == RequirementKind::kSink);
+  CHECK_FALSE(c.problem.requirements[0].bound.has_value());
   CHECK(c.run.pid_baseline);
   // An empty file is the default.
   auto e = load_tuning_config(write_temp("empty.toml", ""));

@@ -43,7 +43,7 @@ class Rosenbrock : public Objective {
       const long c = ++candidates;
       if (interrupt_after > 0 && c == interrupt_after) request_interrupt();
     }
-    if (infeasible_low_a && x[0] < 10.0) return {false, "diverged (test)", {}, {}};
+    if (infeasible_low_a && x[0] < 10.0) return {false, "diverged (test)", {}, {}, 0.0, {}};
     const double z = std::log10(x[0]) - 2.0, y = x[1] - 1.0;
     TaskOutcome t;
     if (task == 0) t.residuals = {10.0 * (y - z * z)};

@@ -227,7 +227,7 @@ TEST_CASE("run_tuning for a robot tunes the PID baseline too, with all 3m gains 
   TuningRunOptions ro;
   ro.validation.clear();
   ro.step_scenarios.clear();
-  ro.probe_step = 0.0;
+  ro.profile_step = 0.0;
   ro.optimizer.max_evals = 2;
   ro.optimizer.global = GlobalAlgorithm::kNone;
   ro.optimizer.local = LocalAlgorithm::kNone;

@@ -25,6 +25,10 @@ struct TaskOutcome {
   std::string failure;          ///< why, when !ok
   std::vector<double> values;   ///< numbers the objective combines (e.g. metrics)
   std::vector<double> residuals;  ///< this task's part of the residual vector
+  /// How far the task is from meeting the requirements (0 = met; see total_violation in
+  /// requirements.h) and the first violated one, for the candidate's reason.
+  double violation = 0.0;
+  std::string violated;
 };
 
 /// The evaluation of one candidate.
@@ -33,6 +37,10 @@ struct Evaluation {
   double cost = std::numeric_limits<double>::infinity();  ///< finite iff status == kOk
   std::vector<double> residuals;  ///< for the refinement; may be empty
   std::string reason;             ///< why rejected / infeasible
+  /// > 0: evaluated, but it violates requirements by this much (status kInfeasible); the
+  /// optimiser ranks such candidates by it and reports the closest when none is feasible.
+  /// 0 otherwise (met, or failed before the requirements could be checked).
+  double violation = 0.0;
 };
 
 /// A tuning objective. evaluate_task must be safe to call concurrently for different tasks of
@@ -49,6 +57,12 @@ class Objective {
   }
   /// Number of independent tasks per candidate, >= 1.
   virtual int num_tasks() const = 0;
+  /// The order in which the tasks should start (a permutation of 0 … num_tasks() − 1, most
+  /// expensive first); empty = index order. Only the schedule depends on it, never a result.
+  virtual const std::vector<int>& task_order() const {
+    static const std::vector<int> none;
+    return none;
+  }
   /// Runs task `task` (0-based) for candidate `x`. Exceptions are caught by the caller and turn
   /// the candidate infeasible.
   virtual TaskOutcome evaluate_task(const std::vector<double>& x, int task) const = 0;

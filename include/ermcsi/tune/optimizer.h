@@ -5,12 +5,16 @@
 // trace, so the stages are compared on one footing and a resumed run replays exactly.
 #pragma once
 
+#include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "ermcsi/core/progress.h"
 #include "ermcsi/core/status.h"
 #include "ermcsi/tune/objective.h"
 #include "ermcsi/tune/parameter_space.h"
+#include "ermcsi/tune/thread_pool.h"
 
 namespace ermcsi {
 
@@ -44,6 +48,9 @@ struct OptimizerOptions {
   /// Wall-time limit for the whole run in s, [0, inf); 0 = none. Stops the current stage like
   /// a budget (the result is complete, not partial, but not reproducible by evaluation count).
   double max_time = 0.0;
+  /// The moment max_time counts from; unset = when optimize() starts. A caller that runs
+  /// several phases under one limit (run_tuning) sets it once for all of them.
+  std::optional<std::chrono::steady_clock::time_point> time_origin;
   /// Seed of NLopt's generator (nlopt::srand before every stage; CRS2 and ISRES use it).
   unsigned long seed = 1;
   /// Threads evaluating the tasks of one candidate, [1, 256]. Same result for any value.
@@ -73,6 +80,10 @@ struct OptimizerOptions {
   std::string fingerprint;
   /// Progress line on stderr (when it is a terminal).
   bool progress = false;
+  /// With `progress`: draw on this shared line under `progress_label` instead of an own line
+  /// (not owned; must outlive optimize()).
+  ProgressBoard* progress_board = nullptr;
+  std::string progress_label = "tune";
 
   Status Validate() const;
 };
@@ -109,6 +120,10 @@ struct OptimizationResult {
   std::vector<double> best_x, best_unit;
   Evaluation best_eval;            ///< status kOk unless no feasible point was found
   bool found_feasible = false;
+  /// The evaluated candidate closest to meeting the requirements (smallest violation > 0),
+  /// when one violated them: what to show when no feasible point was found.
+  std::optional<std::vector<double>> closest_x;
+  Evaluation closest_eval;
   /// Stopped by Ctrl-C (or an error while checkpointing): the answer so far.
   bool partial = false;
   std::string partial_reason;
@@ -129,10 +144,18 @@ struct OptimizationResult {
   std::string FullReport() const;
 };
 
-/// Runs start → global → local → refine. Errors: invalid options (kInvalidInput), an unusable
-/// checkpoint (kInvalidInput / kIoError). Ctrl-C (interrupt_requested()) is not an error: the
-/// result comes back with partial = true.
+/// Runs start → global → local → refine. The tasks of each candidate run on `pool` (shared with
+/// other callers), or on a pool of options.threads threads when null. Errors: invalid options
+/// (kInvalidInput), an unusable checkpoint (kInvalidInput / kIoError). Ctrl-C
+/// (interrupt_requested()) is not an error: the result comes back with partial = true.
+///
+/// Requirements are hidden constraints: only a simulation tells whether a candidate meets them,
+/// and they are not smooth in the parameters (the sink jumps when a saturation episode appears).
+/// They are therefore handled by an extreme barrier rather than NLopt's constrained algorithms
+/// (which need the constraint values of every candidate, smooth, at every call): an infeasible
+/// candidate is never the best point, and NLopt sees a value above every feasible cost seen,
+/// growing with the violation, so DIRECT-L and BOBYQA are led back toward feasibility.
 Expected<OptimizationResult> optimize(const ParameterSpace& space, const Objective& objective,
-                                      const OptimizerOptions& options);
+                                      const OptimizerOptions& options, ThreadPool* pool = nullptr);
 
 }  // namespace ermcsi

@@ -1,8 +1,11 @@
-// A fixed pool of std::threads that runs the tasks of one candidate in parallel. Results are
-// written by index, so the outcome never depends on scheduling.
+// A fixed pool of std::threads that runs batches of independent jobs. Results are written by
+// index, so the outcome never depends on scheduling. Several threads may submit batches at the
+// same time (e.g. two optimisations sharing the machine's cores); the workers serve the batches
+// in submission order, each batch in its own priority order.
 #pragma once
 
 #include <condition_variable>
+#include <deque>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -12,7 +15,8 @@ namespace ermcsi {
 
 class ThreadPool {
  public:
-  /// `threads` >= 1; with 1 everything runs on the calling thread.
+  /// `threads` >= 1 workers. With 1, a batch runs on the calling thread (so a single caller
+  /// uses exactly one core); with more, callers wait while the workers run the jobs.
   explicit ThreadPool(int threads);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
@@ -20,24 +24,28 @@ class ThreadPool {
 
   int threads() const { return threads_; }
 
-  /// Calls fn(0) … fn(n − 1), each exactly once, on up to `threads` threads (the caller's
-  /// included), and returns when all have finished. `fn` must not throw.
-  void run(int n, const std::function<void(int)>& fn);
+  /// Calls fn(0) … fn(n − 1), each exactly once, and returns when all have finished. `order`,
+  /// when given, is a permutation of 0 … n − 1: the jobs start in that order (longest first
+  /// keeps the cores busy to the end of a batch). `fn` must not throw. Safe to call from several
+  /// threads at once when threads() > 1.
+  void run(int n, const std::function<void(int)>& fn, const std::vector<int>& order = {});
 
   /// Number of hardware threads (at least 1).
   static int hardware_threads();
 
  private:
+  struct Batch {
+    const std::function<void(int)>* fn = nullptr;
+    const std::vector<int>* order = nullptr;
+    int next = 0, total = 0, finished = 0;
+  };
   void worker();
-  void drain();
 
   int threads_;
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  const std::function<void(int)>* job_ = nullptr;
-  int next_ = 0, total_ = 0, finished_ = 0;
-  long generation_ = 0;
+  std::deque<Batch*> queue_;  ///< batches with jobs left to start, in submission order
   bool stop_ = false;
 };
 

@@ -15,6 +15,8 @@
 #include "ermcsi/sim/simulator.h"
 #include "ermcsi/tune/objective.h"
 #include "ermcsi/tune/parameter_space.h"
+#include "ermcsi/tune/requirements.h"
+#include "ermcsi/tune/thread_pool.h"
 
 namespace ermcsi {
 
@@ -46,20 +48,39 @@ struct TuningScenario {
   std::string label() const;  ///< "paper-strict (8 s)"
 };
 
+/// How the model-following IAE of one variant enters its cost.
+enum class IaeForm {
+  /// Σ_i w_i IAE_i / Σ_i w_i IAE_i^ref: the joints' errors added in rad s (weighted per joint by
+  /// CostWeights::joint_weights), over the reference's sum. A joint's share of the cost is its
+  /// share of the error.
+  kSum,
+  /// (1/m) Σ_i IAE_i / IAE_i^ref: every joint weighs the same whatever its error, so a joint
+  /// with a tiny IAE (the paper arm's θ_2) can pay for a large loss on another.
+  kMeanJointRatio,
+};
+/// "sum" | "mean_joint_ratio".
+Expected<IaeForm> parse_iae_form(const std::string& text, const std::string& field);
+std::string to_string(IaeForm f);
+
 /// Weights of the per-variant cost
-///   c = w_iae · (1/m) Σ_i IAE_i / IAE_i^ref + w_sink · sink / max(sink^ref, sink_floor)
+///   c = w_iae · I + w_sink · sink / max(sink^ref, sink_floor)
 ///     + w_windup · |slope| / max(|slope^ref|, windup_floor) + w_effort · Σ_i E_i / Σ_i E_i^ref,
-/// where ^ref is the same variant simulated with the reference controller at its paper
-/// parameters. The scenario cost aggregates c over variants, J is the weighted mean over
-/// scenarios. With only w_iae = 1 the reference parameters score exactly 1.
+/// where I is the IAE term of IaeForm and ^ref is the same variant simulated with the reference
+/// controller at its paper parameters. The scenario cost aggregates c over variants, J is the
+/// weighted mean over scenarios. With only w_iae = 1 the reference parameters score exactly 1.
 struct CostWeights {
-  double iae = 1.0;     ///< model-following IAE per joint (metrics.iae), [0, 1e6]
+  double iae = 1.0;     ///< model-following IAE (metrics.iae), [0, 1e6]
+  IaeForm iae_form = IaeForm::kSum;
+  /// Per-joint weights w_i of IaeForm::kSum, each [0, 1e6], not all 0; empty = 1 for every
+  /// joint; otherwise one per joint of the robot.
+  std::vector<double> joint_weights;
   double sink = 0.0;    ///< largest θ_1 sink while r_1 = 0 (Figs. 6–8), [0, 1e6]
   double windup = 0.0;  ///< ‖K_F‖_F slope over the last third (Fig. 9), [0, 1e6]
   double effort = 0.0;  ///< control effort ∫sat(u)², [0, 1e6]
   double sink_floor = 0.01;   ///< rad, (0, inf): normaliser when the reference does not sink
   double windup_floor = 1.0;  ///< gain units/s, (0, inf)
-  Status Validate() const;
+  /// `dof`: the robot's joint count (joint_weights must match it when given).
+  Status Validate(int dof) const;
 };
 
 struct TuningProblem {
@@ -72,6 +93,9 @@ struct TuningProblem {
   std::vector<ParameterSpec> parameters;
   std::vector<TuningScenario> scenarios;
   CostWeights weights;
+  /// Bounds every candidate must meet on every variant; a violation makes it infeasible
+  /// (requirements.h). Default: the θ_1 sink no worse than the paper's parameters.
+  std::vector<Requirement> requirements = default_requirements();
   /// The controller whose paper parameters normalise the cost (so a tuned PID and a tuned
   /// type 1 are scored on one scale). Default type 1.
   ControllerKind reference_controller = ControllerKind::kType1;
@@ -100,9 +124,10 @@ struct TuningProblem {
   bool waive_osp = false;
 
   Status Validate() const;
-  /// The default problem: `kind` with its default free parameters (type 1: α, β, d) on
-  /// paper-normal (nominal and a 1.5 kg payload), paper-strict, paper-strict-slow and paper-noise
-  /// (two noise seeds), all over 4 s windows.
+  /// The default problem: `kind` with its default free parameters (type 1: α, β, d) on the
+  /// paper's full-length (20 s) runs paper-normal (nominal and a 1.5 kg payload), paper-strict
+  /// and paper-strict-slow; Σ IAE cost; the default requirements. The noise runs (10 times the
+  /// cost of the others) are held out for validation.
   static TuningProblem paper_default(ControllerKind kind = ControllerKind::kType1);
 };
 
@@ -140,6 +165,8 @@ struct VariantOutcome {
   std::string failure;
   Metrics metrics;
   double cost = 0;  ///< c of CostWeights (normalised by the reference)
+  std::vector<RequirementCheck> checks;  ///< every requirement that applies to this variant
+  bool requirements_met() const;
 };
 
 /// The expanded task list and the reference metrics; an Objective over the free parameters.
@@ -147,6 +174,8 @@ class TuningObjective : public Objective {
  public:
   /// Validates `problem`, expands scenarios × variants and simulates the reference controller
   /// at its paper parameters on every task (on `threads` threads) for the normalisers.
+  static Expected<std::shared_ptr<TuningObjective>> create(const TuningProblem& problem,
+                                                           ThreadPool& pool);
   static Expected<std::shared_ptr<TuningObjective>> create(const TuningProblem& problem,
                                                            int threads);
 
@@ -162,6 +191,8 @@ class TuningObjective : public Objective {
 
   /// Simulates `spec` on every task (threads as given), returning per-variant outcomes and J
   /// (+inf when any variant fails). Used for the paper/tuned/PID comparison.
+  std::vector<VariantOutcome> evaluate_spec(const ControllerSpec& spec, ThreadPool& pool,
+                                            double* cost) const;
   std::vector<VariantOutcome> evaluate_spec(const ControllerSpec& spec, int threads,
                                             double* cost) const;
   /// Simulates `spec` on `scenario` with the problem's robot and a design synthesized for the
@@ -176,6 +207,14 @@ class TuningObjective : public Objective {
     Scenario sim_scenario;
     Metrics reference;
     long reference_steps = 0;  ///< integrator steps of the reference run
+    long reference_rhs = 0;    ///< right-hand-side calls of the reference run (its cost)
+    /// What "no worse than the reference" requirements compare with: the tuned controller at
+    /// its start point (the paper's parameters; a PID baseline's start gains). The same run as
+    /// `reference` when the start point is the reference controller's paper parameters.
+    Metrics start{};
+    /// Per requirement (empty for kinds that need no step response): the start point's worst
+    /// step-response characteristics per joint.
+    std::vector<std::vector<StepEnvelope>> start_steps{};
   };
   const std::vector<Task>& tasks() const { return tasks_; }
   /// Simulator options for a run whose reference needed `reference_steps` steps (the step
@@ -183,6 +222,16 @@ class TuningObjective : public Objective {
   SimulatorOptions sim_options(long reference_steps) const;
   /// The variant cost c of `m` against reference `ref` (CostWeights).
   double variant_cost(const Metrics& m, const Metrics& ref) const;
+  /// The requirements that apply to the scenario of `task`, checked on the run `run` against
+  /// the task's start point (Task::start, Task::start_steps).
+  Expected<std::vector<RequirementCheck>> check_requirements(int task,
+                                                             const SimulationResult& run) const;
+  /// Per requirement: the worst step-response characteristics of each joint of `run` (which
+  /// recorded its trajectory) on `scenario`'s reference steps; empty for the other kinds.
+  Expected<std::vector<std::vector<StepEnvelope>>> step_envelopes(const SimulationResult& run,
+                                                                  const Scenario& scenario) const;
+  /// Task indices, most expensive reference run first (longest-first scheduling).
+  const std::vector<int>& task_order() const override { return task_order_; }
   /// J from per-task variant costs (aggregation, then weighted mean).
   double aggregate(const std::vector<double>& variant_costs) const;
 
@@ -192,6 +241,8 @@ class TuningObjective : public Objective {
   std::vector<Task> tasks_;
   SimulatorOptions sim_;
   std::vector<double> residual_scale_;  ///< per task and joint: 1/sqrt(ISE_ref) · sqrt(Δt·w)
+  std::vector<int> task_order_;
+  bool needs_steps_ = false;  ///< a requirement reads the step response (trajectory recorded)
 };
 
 /// Builds the scenario of `ts` with `variant` applied, for `robot` (null = the paper's arm).

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ermcsi/tune/optimizer.h"
+#include "ermcsi/tune/parameter_profile.h"
 #include "ermcsi/tune/tuning_problem.h"
 #include "ermcsi/verify/passivity.h"
 
@@ -16,29 +17,27 @@ namespace ermcsi {
 
 struct TuningRunOptions {
   OptimizerOptions optimizer;
-  /// Also tune a per-joint PID (3m gains) with the same scenarios, budget and cost (the paper's
-  /// "best tuned PID"). Ignored when the problem's controller is PID.
+  /// Also tune a per-joint PID (3m gains) with the same scenarios, budget, cost and
+  /// requirements (the paper's "best tuned PID"). Ignored when the problem's controller is
+  /// PID. With 2 threads or more it is tuned at the same time as the main controller, both
+  /// sharing the threads (same results as one after the other).
   bool pid_baseline = true;
   /// Held-out scenarios (full length, unseen seeds and payloads) every result is shown on.
   std::vector<TuningScenario> validation = default_validation();
   /// Scenarios whose step responses are plotted (full length).
   std::vector<std::string> step_scenarios = {"paper-normal", "paper-strict"};
-  /// Step of the one-at-a-time probes around the tuned point, in unit-box coordinates (0.05 =
-  /// 5 % of a parameter's log or linear range), [0, 0.5]; 0 = no probes.
-  double probe_step = 0.05;
+  /// Profiles: step of the line search along each free parameter from the tuned point, in
+  /// unit-box coordinates (0.1 = 10 % of a parameter's log or linear range), [0, 0.5]; 0 = no
+  /// profiles.
+  double profile_step = 0.1;
+  /// Profiles: the range of a parameter is where J stays within this fraction of the tuned J
+  /// with every requirement met, (0, 1].
+  double profile_tolerance = 0.005;
+  /// Profiles: at most this many steps in each direction, [1, 100].
+  int profile_max_steps = 10;
 
   static std::vector<TuningScenario> default_validation();
   Status Validate() const;
-};
-
-/// J with one parameter moved off the tuned point by ±TuningRunOptions::probe_step of its unit
-/// (log or linear) range, the others fixed: how well the cost determines that parameter.
-struct ParameterProbe {
-  std::string name;
-  double tuned = 0;
-  double minus = 0, plus = 0;            ///< the moved values (clamped to the bounds)
-  double cost_minus = 0, cost_plus = 0;  ///< J there; NaN when refused (stability) or failed
-  std::string note_minus, note_plus;     ///< why a cost is missing, else empty
 };
 
 /// One tuned controller and its evidence.
@@ -51,7 +50,15 @@ struct TunedController {
   std::vector<VariantOutcome> paper_outcomes, tuned_outcomes;  ///< per tuning task
   StabilityVerdict paper_stability, tuned_stability;
   std::optional<FilterVerdict> gp_verdict, kf_verdict;  ///< of the tuned filters
-  std::vector<ParameterProbe> probes;  ///< one per free parameter (empty when interrupted)
+  std::vector<ParameterProfile> profiles;  ///< one per free parameter (empty when skipped)
+  /// Every recommended value together (ParameterProfile::recommended), evaluated once: J and
+  /// whether it is feasible; the recommendation falls back to the tuned point when it is not
+  /// within the profile tolerance of the tuned J.
+  std::vector<double> recommended_x;
+  double recommended_cost = 0;
+  bool recommended_feasible = false;
+  /// Phases after the optimisation skipped for the time limit (e.g. "profiles").
+  std::vector<std::string> skipped;
 };
 
 /// One trajectory of a step-response plot.
@@ -89,6 +96,10 @@ struct TuningRunResult {
 
   std::string BriefReport() const;
 };
+
+/// The main controller found no candidate meeting every requirement: the message names the
+/// closest candidate and the requirements it violates with their margins; empty otherwise.
+std::string infeasibility_report(const TuningRunResult& result);
 
 /// Up-front check of the problem's start point: an error (kNumericalFailure, exit 1) when the
 /// controller can never meet the OSP condition and waive_osp is off, naming the condition.
