@@ -320,3 +320,32 @@ TEST_CASE("the time limit bounds the whole run: optimisation, profiles and valid
       if (!o.ok && o.failure.find("time limit") != std::string::npos) skipped_validation = true;
   CHECK((skipped_validation || !r->main.skipped.empty()));
 }
+
+TEST_CASE("the main controller and the PID baseline tuned at once give the bits of one after the "
+          "other", "[tune][long]") {
+  auto p = short_problem(0.6);
+  TuningRunOptions ro;
+  ro.pid_baseline = true;
+  ro.validation.clear();
+  ro.step_scenarios.clear();
+  ro.profile_step = 0.0;
+  ro.optimizer.max_evals = 6;
+  ro.optimizer.refine = RefineMethod::kNone;
+  auto run = [&](int threads) {
+    ro.optimizer.threads = threads;
+    auto r = run_tuning(p, ro);
+    INFO((r.ok() ? std::string() : r.message()));
+    REQUIRE(r.ok());
+    REQUIRE(r->pid.has_value());
+    return *r;
+  };
+  const auto a = run(1), b = run(2);
+  for (const auto* pair : {&a, &b}) CHECK(pair->main.optimization.evaluations == 6);
+  CHECK(a.main.optimization.best_x == b.main.optimization.best_x);
+  CHECK(a.pid->optimization.best_x == b.pid->optimization.best_x);
+  REQUIRE(a.pid->optimization.trace.size() == b.pid->optimization.trace.size());
+  for (std::size_t i = 0; i < a.pid->optimization.trace.size(); ++i)
+    CHECK(a.pid->optimization.trace[i].cost == b.pid->optimization.trace[i].cost);
+  CHECK(a.main.tuned_cost == b.main.tuned_cost);
+  CHECK(a.pid->tuned_cost == b.pid->tuned_cost);
+}
