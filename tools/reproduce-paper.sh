@@ -22,8 +22,17 @@ run ermcsi-design synthesize --report reports/paper/design.md
 run ermcsi-verify filter --type 1 --report reports/paper/filters-type1.md
 run ermcsi-verify filter --type 2 --band 0,50 --report reports/paper/filters.md
 run ermcsi-verify filter --type pi --report reports/paper/filters-pi.md
-run ermcsi-tune simulate --paper-report reports/paper/simulation.md
+# The PID the figures compare with is tuned per torque-limit regime, as the paper re-tuned it:
+# Fig. 5 (normal limits) and Figs. 6-7 (strict limits) read the gains tuned here.
+run ermcsi-tune run --controller pid --scenarios paper-normal --no-pid-baseline --json \
+  --report reports/paper/tuning-pid-normal.md > reports/paper/tuning-pid-normal.json
+run ermcsi-tune run --controller pid --scenarios paper-strict,paper-strict-slow --no-pid-baseline \
+  --json --report reports/paper/tuning-pid-strict.md > reports/paper/tuning-pid-strict.json
+run ermcsi-tune simulate --paper-report reports/paper/simulation.md \
+  --pid-normal reports/paper/tuning-pid-normal.json --pid-strict reports/paper/tuning-pid-strict.json
 run ermcsi-tune run
+# Type 2 beside type 1: its G_P is never OSP (filters.md), so it is tuned with the waiver, flagged.
+run ermcsi-tune run --controller type2 --waive-osp --no-pid-baseline --report reports/paper/tuning-type2.md
 # The shipped robots (robots/*.urdf): design, filter verdicts as above, and the closed loop.
 for urdf in robots/*.urdf; do
   name=$(basename "$urdf" .urdf)

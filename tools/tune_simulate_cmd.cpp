@@ -3,9 +3,13 @@
 // report; or `--paper-report PATH`, the runs behind the paper's Figs. 5–9.
 #include <fmt/format.h>
 
+#include <filesystem>
+#include <tuple>
+
 #include <iostream>
 
 #include "cli_common.h"
+#include "ermcsi/config/tuned_controller_file.h"
 #include "ermcsi/config/design_file.h"
 #include "ermcsi/config/scenario_config.h"
 #include "ermcsi/core/checks.h"
@@ -22,6 +26,7 @@ constexpr const char* kTool = "ermcsi-tune";
 
 struct SimFlags {
   std::string config, scenario, controller, kp, ki, kd, csv, report, paper_report;
+  std::string pid_normal, pid_strict;
   std::string robot, base, tip, design, q0, reference_csv;
   double payload = 0;
   double alpha = 0, beta = 0, eps = 0, eps0 = 0, gamma = 0, tau = 0, d = 0, duration = 0,
@@ -124,6 +129,15 @@ int run_paper(const SimFlags& f, const std::string& command) {
   if (const Status w = check_writable(f.paper_report); !w.ok())
     return cli::report_error(kTool, w.error());
   PaperReproductionOptions o;
+  for (auto [path, spec, source] : {std::tuple{&f.pid_normal, &o.pid_normal, &o.pid_normal_source},
+                                    std::tuple{&f.pid_strict, &o.pid_strict, &o.pid_strict_source}}) {
+    if (path->empty()) continue;
+    auto tuned = load_tuned_controller(*path);
+    if (!tuned) return cli::report_error(kTool, tuned.error());
+    *spec = *tuned;
+    *source = std::filesystem::path(*path).filename().string();
+  }
+  if (const Status v = o.Validate(); !v.ok()) return cli::report_error(kTool, v.error());
   o.threads = f.threads;
   o.check_convergence = !f.no_convergence;
   o.seed = f.seed;
@@ -140,6 +154,8 @@ int run_paper(const SimFlags& f, const std::string& command) {
 
 int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& command) {
   if (!f.paper_report.empty()) return run_paper(f, command);
+  if (!f.pid_normal.empty() || !f.pid_strict.empty())
+    return cli::report_error(kTool, invalid_input("--pid-normal/--pid-strict: apply to --paper-report only"));
   SimulationConfig c;
   if (!f.config.empty()) {
     if (const Status s = load_simulation_config(f.config, &c); !s.ok())
@@ -226,6 +242,11 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
                   "run the paper's Figs. 5-9 and write this Markdown report (other flags ignored "
                   "except --seed, --threads)");
   sub->add_option("--threads", f->threads, "concurrent runs for --paper-report (default 2)");
+  sub->add_option("--pid-normal", f->pid_normal,
+                  "--paper-report: the PID of Fig. 5 from 'ermcsi-tune run --controller pid --json' "
+                  "(default: our hand-picked gains)");
+  sub->add_option("--pid-strict", f->pid_strict,
+                  "--paper-report: the PID of Fig. 6 (strict limits), likewise");
   sub->add_flag("--no-convergence-check", f->no_convergence,
                 "--paper-report without the 100x tighter reruns");
   return [f, sub, command]() { return run_simulate(*f, *sub, command); };

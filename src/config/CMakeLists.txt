@@ -7,4 +7,5 @@ ermcsi_stage(config
     scenario_config.cpp
     controller_keys.cpp
     design_file.cpp
+    tuned_controller_file.cpp
   DEPS ermcsi_report tomlplusplus::tomlplusplus)

@@ -237,7 +237,7 @@ Status TableReader::get_table_array(const std::string& key, std::vector<TableRea
   const toml::node* node = lookup(key);
   if (node == nullptr) return Status::Ok();
   const toml::array* array = node->as_array();
-  if (array == nullptr || !array->is_array_of_tables())
+  if (array == nullptr || (!array->empty() && !array->is_array_of_tables()))
     return error_at(key, fmt::format("expected an array of tables ([[{}]]), got a {}", key,
                                      type_name(*node)));
   std::vector<TableReader> readers;

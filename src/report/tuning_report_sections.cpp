@@ -42,6 +42,11 @@ std::string mark(double now, double before) {
 
 std::string kind_name(ControllerKind k) { return k == ControllerKind::kPid ? "PID" : to_string(k); }
 
+/// What the start point is called: the paper's parameters, or (PID) our hand-picked gains.
+std::string start_name(const TunedController& tc) {
+  return tc.kind == ControllerKind::kPid ? "start gains" : "paper";
+}
+
 /// Mean Σ IAE over the variants of each tuning scenario, for two outcome lists of one task set.
 struct ScenarioSums {
   std::string scenario;
@@ -141,7 +146,7 @@ std::string parameter_table(const TunedController& tc) {
                     fmt::format("[{}, {}] {}", fmt_sig(ps.lower, 3), fmt_sig(ps.upper, 3),
                                 to_string(ps.scale))});
   }
-  return markdown_table({"parameter", "paper", "tuned", "range of J within the band",
+  return markdown_table({"parameter", start_name(tc), "tuned", "range of J within the band",
                          "recommended", "bounds, scale"},
                         rows);
 }
@@ -201,9 +206,9 @@ std::string tuning_headline(const TuningRunResult& run) {
   md += parameter_table(tc);
   md += fmt::format(
       "\nSum over the joints of the model-following IAE, mean over each scenario's variants, "
-      "paper → tuned: {}. J (mean over scenarios of these ratios, lower is better) paper {} → "
+      "{} → tuned: {}. J (mean over scenarios of these ratios, lower is better) {} {} → "
       "**tuned {} ({})**. {}\n\n",
-      sums_sentence(tc), cost_text(tc.paper_cost), cost_text(tc.tuned_cost),
+      start_name(tc), sums_sentence(tc), start_name(tc), cost_text(tc.paper_cost), cost_text(tc.tuned_cost),
       percent(tc.tuned_cost, tc.paper_cost), requirements_verdict(tc));
   md += held_out_sentence(run, 1, tc);
   if (run.pid) {
@@ -287,7 +292,7 @@ std::string tuning_per_joint_section(const TuningRunResult& run) {
                                                                                  : "no deeper",
                     pok ? fmt_sig(p->metrics.max_sink_theta1, 4) : ""});
   }
-  md += markdown_table({"variant", "quantity", "paper", "tuned", "change", "tuned PID"}, rows);
+  md += markdown_table({"variant", "quantity", start_name(tc), "tuned", "change", "tuned PID"}, rows);
   return md + "\n\"worse\" marks a tuned value more than 0.1 % above the paper's.\n\n";
 }
 

@@ -14,8 +14,15 @@
 namespace ermcsi {
 
 Status PaperReproductionOptions::Validate() const {
-  return limits::require_int_within_limit("threads", threads, 1, limits::kMaxThreads,
-                                          "kMaxThreads");
+  ERMCSI_RETURN_IF_ERROR(limits::require_int_within_limit("threads", threads, 1,
+                                                          limits::kMaxThreads, "kMaxThreads"));
+  for (const auto* pid : {&pid_normal, &pid_strict})
+    if (*pid) {
+      if ((*pid)->kind != ControllerKind::kPid)
+        return invalid_input("pid gains: the controller is " + to_string((*pid)->kind) + ", not pid");
+      ERMCSI_RETURN_IF_ERROR((*pid)->Validate(2));
+    }
+  return Status::Ok();
 }
 
 const PaperRun* PaperReproduction::find(const std::string& id) const {
@@ -114,10 +121,26 @@ const SimulationResult* result_of(const std::vector<PaperRun>& runs, const std::
 
 }  // namespace
 
-std::vector<PaperRun> paper_runs(std::uint64_t seed) {
+namespace {
+// The PID runs take the gains tuned for their torque-limit regime when there are any.
+void use_tuned_pid(const PaperReproductionOptions& o, std::vector<PaperRun>* runs) {
+  for (PaperRun& r : *runs) {
+    const bool normal = r.id == "fig5-pid", strict = r.id == "fig6-pid";
+    const auto& pid = normal ? o.pid_normal : o.pid_strict;
+    if ((!normal && !strict) || !pid) continue;
+    r.controller = *pid;
+    r.description = fmt::format("PID tuned for the {} limits ({}), {}", normal ? "normal" : "strict",
+                                normal ? o.pid_normal_source : o.pid_strict_source,
+                                normal ? "30/11 N m" : "20/7.3 N m");
+  }
+}
+}  // namespace
+
+std::vector<PaperRun> paper_runs(std::uint64_t seed, const PaperReproductionOptions& options) {
   std::vector<PaperRun> runs;
   add_tracking_runs(&runs);
   add_windup_runs(&runs);
+  use_tuned_pid(options, &runs);
   for (PaperRun& r : runs) r.scenario.noise.seed = seed;
   return runs;
 }
@@ -148,7 +171,7 @@ Expected<PaperReproduction> reproduce_paper(const PaperReproductionOptions& opti
   PaperReproduction out;
   out.options.check_convergence = options.check_convergence;
   out.options.check_sensitivity = options.check_convergence;
-  out.runs = paper_runs(options.seed);
+  out.runs = paper_runs(options.seed, options);
   const std::vector<size_t> order = longest_first(out.runs);
   ThreadPool pool(options.threads);
   pool.run(static_cast<int>(order.size()),

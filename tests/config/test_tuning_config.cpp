@@ -144,3 +144,44 @@ TEST_CASE("bad [tune] files are refused with the key named", "[config][tune]") {
              Catch::Contains("aggregation"));
   CHECK_THAT(msg("ctrl.toml", "[tune]\ncontroller = \"lqr\"\n"), Catch::Contains("lqr"));
 }
+
+TEST_CASE("requirements and the cost form come from [tune.cost] and [[tune.requirement]]",
+          "[config][tune]") {
+  auto c = load_tuning_config(write_temp("req.toml", R"([tune]
+[tune.cost]
+iae_form = "sum"
+joint_weights = [1, 0.5]
+[[tune.requirement]]
+kind = "peak_torque"
+joint = 2
+bound = 9.5
+[[tune.requirement]]
+kind = "sink"
+bound = "reference"
+floor = 0.01
+[[tune.requirement]]
+kind = "settling_time"
+bound = 1.2
+settling_band = 0.05
+scenario = "paper-strict"
+)"));
+  INFO((c.ok() ? std::string() : c.message()));
+  REQUIRE(c.ok());
+  CHECK(c->problem.weights.joint_weights == std::vector<double>{1, 0.5});
+  REQUIRE(c->problem.requirements.size() == 3);
+  const auto& r = c->problem.requirements;
+  CHECK(r[0].kind == RequirementKind::kPeakTorque);
+  CHECK(r[0].joint == 2);
+  CHECK(*r[0].bound == 9.5);
+  CHECK_FALSE(r[1].bound.has_value());
+  CHECK(r[1].floor == 0.01);
+  CHECK(r[2].settling_band == 0.05);
+  CHECK(r[2].scenario == "paper-strict");
+  // An empty list means no requirement at all.
+  auto none = load_tuning_config(write_temp("none.toml", "[tune]\nrequirement = []\n"));
+  REQUIRE(none.ok());
+  CHECK(none->problem.requirements.empty());
+  auto bad = load_tuning_config(write_temp("bad.toml", "[tune]\n[[tune.requirement]]\nkind = \"sink\"\nbound = \"refrence\"\n"));
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.message(), Catch::Contains("refrence") && Catch::Contains("reference"));
+}

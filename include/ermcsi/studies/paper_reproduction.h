@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,11 +37,17 @@ struct PaperReproductionOptions {
   int threads = 2;                ///< concurrent runs, [1, limits::kMaxThreads]
   bool check_convergence = true;  ///< rerun every run 100x tighter and report the θ difference
   std::uint64_t seed = 1;         ///< noise seed of every run (used by the noise and wind-up runs)
+  /// The PID of Fig. 5 (normal limits) and of Fig. 6 (strict limits), as tuned for that regime
+  /// (`ermcsi-tune run --controller pid`, the paper re-tuned its PID per regime); unset = our
+  /// hand-picked gains (ControllerSpec::paper(kPid), anti-windup on under strict limits).
+  std::optional<ControllerSpec> pid_normal, pid_strict;
+  std::string pid_normal_source, pid_strict_source;  ///< where the gains come from, for the report
   Status Validate() const;
 };
 
-/// The 15 runs of Figs. 5–9 in report order, not yet simulated, with noise seed `seed`.
-std::vector<PaperRun> paper_runs(std::uint64_t seed);
+/// The 15 runs of Figs. 5–9 in report order, not yet simulated, with noise seed `seed` and the
+/// PID gains of `options` (pid_normal, pid_strict).
+std::vector<PaperRun> paper_runs(std::uint64_t seed, const PaperReproductionOptions& options = {});
 
 /// The claims judged from `runs` (paper_runs() ids; a missing or failed run gives kNotJudged).
 std::vector<ClaimVerdict> judge_paper_claims(const std::vector<PaperRun>& runs);
