@@ -232,8 +232,9 @@ class Evaluator {
     }
     eval = compute(x);
     ++result_->computed;
-    // Residual vectors are large (one per 10 ms, joint and task): stored only where a later
-    // stage can use them.
+    // Residual vectors are large (one per 10 ms, joint and task, ~360 KB as JSON for the paper's
+    // full-length set): kept only where a later call can use them, i.e. for a new best point
+    // (the refinement starts from it, also after --resume) and the refinement's own points.
     const bool improves = eval.status == EvalStatus::kOk &&
                           (!result_->found_feasible || eval.cost < result_->best_eval.cost);
     Evaluation stored = eval;

@@ -84,12 +84,18 @@ void show(const TuningRunOptions& o, const std::string& channel, const std::stri
     o.optimizer.progress_board->set(channel, text, true);
 }
 
+// Under a time limit the optimisation stops at this share of it, so that the comparison, the
+// profiles and the validation can use the rest.
+constexpr double kOptimisationShare = 0.7;
+
 /// Tunes `problem` on `pool`, then evaluates the paper and tuned points per variant and
 /// profiles the tuned point; each phase after the optimisation is skipped past the deadline.
 Expected<TunedController> tune_one(const TuningProblem& problem, const TuningRunOptions& run,
                                    OptimizerOptions opt, ThreadPool& pool) {
   const std::string label = to_string(problem.controller);
   opt.progress_label = label;
+  const auto deadline = deadline_of(opt);
+  opt.max_time *= kOptimisationShare;
   show(run, label, "reference runs");
   auto objective = TuningObjective::create(problem, pool);
   if (!objective) return objective.error();
@@ -108,7 +114,6 @@ Expected<TunedController> tune_one(const TuningProblem& problem, const TuningRun
   tc.paper_cost = tc.optimization.start_eval.cost;
   tc.tuned_cost = tc.optimization.best_eval.cost;
   filter_verdicts(tc.tuned_spec, &tc);
-  const auto deadline = deadline_of(opt);
   if (interrupt_requested()) return tc;
   if (past(deadline)) {
     tc.skipped = {"per-variant comparison", "profiles"};

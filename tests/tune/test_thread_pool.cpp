@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -43,13 +45,16 @@ TEST_CASE("thread pool: concurrent callers each get all their jobs done exactly 
 TEST_CASE("thread pool: with two workers the first jobs of the order start first", "[tune]") {
   ThreadPool pool(2);
   std::mutex m;
+  std::condition_variable cv;
   std::vector<int> started;
   pool.run(6, [&](int i) {
-    std::lock_guard<std::mutex> lock(m);
+    std::unique_lock<std::mutex> lock(m);
     started.push_back(i);
+    cv.notify_all();
+    // The first two jobs hold their worker until both have started, so no third job can start
+    // before them whatever the scheduling (bounded wait: a broken pool fails, not hangs).
+    if (i >= 4) cv.wait_for(lock, std::chrono::seconds(10), [&] { return started.size() >= 2; });
   }, {5, 4, 3, 2, 1, 0});
   REQUIRE(started.size() == 6);
-  // Jobs are claimed in order, so the start order is the given order up to the claim race of
-  // neighbours; the first two started are the first two of the order.
   CHECK(((started[0] == 5 && started[1] == 4) || (started[0] == 4 && started[1] == 5)));
 }
