@@ -28,8 +28,12 @@ run ermcsi-tune run --controller pid --scenarios paper-normal --no-pid-baseline 
   --report reports/paper/tuning-pid-normal.md > reports/paper/tuning-pid-normal.json
 run ermcsi-tune run --controller pid --scenarios paper-strict,paper-strict-slow --no-pid-baseline \
   --json --report reports/paper/tuning-pid-strict.md > reports/paper/tuning-pid-strict.json
-run ermcsi-tune simulate --paper-report reports/paper/simulation.md \
-  --pid-normal reports/paper/tuning-pid-normal.json --pid-strict reports/paper/tuning-pid-strict.json
+pid_flags=()  # a PID tuning that found no feasible gains (exit 1) leaves an empty file
+for regime in normal strict; do
+  [ -s "reports/paper/tuning-pid-$regime.json" ] &&
+    pid_flags+=(--pid-$regime "reports/paper/tuning-pid-$regime.json")
+done
+run ermcsi-tune simulate --paper-report reports/paper/simulation.md "${pid_flags[@]}"
 run ermcsi-tune run
 # Type 2 beside type 1: its G_P is never OSP (filters.md), so it is tuned with the waiver, flagged.
 run ermcsi-tune run --controller type2 --waive-osp --no-pid-baseline --report reports/paper/tuning-type2.md

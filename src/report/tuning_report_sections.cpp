@@ -47,6 +47,13 @@ std::string start_name(const TunedController& tc) {
   return tc.kind == ControllerKind::kPid ? "start gains" : "paper";
 }
 
+/// "−2.33 %", or for a start point that fails badly (J > 10: e.g. gains that let the arm fall
+/// over) a statement of that instead of a meaningless percentage.
+std::string change_text(double tuned, double start) {
+  if (start > 10.0) return fmt::format("the start point fails badly, J = {}", fmt_sig(start, 4));
+  return percent(tuned, start);
+}
+
 /// Mean Σ IAE over the variants of each tuning scenario, for two outcome lists of one task set.
 struct ScenarioSums {
   std::string scenario;
@@ -128,6 +135,12 @@ std::string requirements_verdict(const TunedController& tc) {
                      checks, tightest->requirement, where, fmt_sig(tightest->margin, 3));
 }
 
+/// "[a, b]", or "within one step" when J leaves the band at the first step both ways.
+std::string range_text(const ParameterProfile& p) {
+  if (p.range_lower == p.range_upper) return "J leaves the band within one step";
+  return fmt::format("[{}, {}]", fmt_sig(p.range_lower, 4), fmt_sig(p.range_upper, 4));
+}
+
 std::string parameter_table(const TunedController& tc) {
   const OptimizationResult& o = tc.optimization;
   std::vector<std::vector<std::string>> rows;
@@ -136,8 +149,7 @@ std::string parameter_table(const TunedController& tc) {
     std::string range = "not profiled", rec = "";
     for (const auto& p : tc.profiles)
       if (p.name == o.names[i]) {
-        range = fmt::format("[{}, {}]{}", fmt_sig(p.range_lower, 4), fmt_sig(p.range_upper, 4),
-                            p.undetermined ? " **not determined**" : " determined");
+        range = range_text(p) + (p.undetermined ? " **not determined**" : " determined");
         rec = fmt_sig(p.recommended, 4);
       }
     std::string tuned = fmt_sig(o.best_x[i], 6);
@@ -168,20 +180,73 @@ std::string held_out_sentence(const TuningRunResult& run, std::size_t col,
   const HeldOut p = held_out(run, 0), t = held_out(run, col);
   if (t.failed || p.failed)
     return "On the held-out runs some simulations failed (see Held-out validation).\n";
+  // Mean c per held-out scenario, and the scenarios where the tuned parameters lose.
+  std::vector<std::pair<std::string, std::pair<double, int>>> per;
+  for (const auto& r : run.validation) {
+    auto it = std::find_if(per.begin(), per.end(), [&](const auto& x) { return x.first == r.scenario; });
+    if (it == per.end()) {
+      per.push_back({r.scenario, {0.0, 0}});
+      it = per.end() - 1;
+    }
+    it->second.first += r.outcomes[col].cost;
+    ++it->second.second;
+  }
+  std::string list, worse;
+  for (const auto& [name, acc] : per) {
+    const double c = acc.first / acc.second;
+    list += fmt::format("{}{} {}", list.empty() ? "" : ", ", name, cost_text(c));
+    if (c > 1 + kRegression) worse += (worse.empty() ? "" : ", ") + name;
+  }
   std::string s = fmt::format(
-      "On the {} held-out runs (full length, unseen payloads and noise seeds), the mean variant "
-      "cost is paper {} → {} {} ({}): better on {}, worse on {}.",
-      t.rows, cost_text(p.mean), run.validation_labels[col], cost_text(t.mean),
-      percent(t.mean, p.mean), t.better, t.worse);
+      "On the {} held-out runs (full length; payloads and noise seeds the tuning set does not "
+      "contain), {}'s mean variant cost is {} ({} vs the paper's 1): better on {}, worse on {}; "
+      "per scenario {}.",
+      t.rows, run.validation_labels[col], cost_text(t.mean), percent(t.mean, p.mean), t.better,
+      t.worse, list);
   const bool tuning_better = tc.tuned_cost < tc.paper_cost * (1 - kRegression);
-  const bool held_better = t.mean < p.mean * (1 - kRegression);
-  if (tuning_better != held_better)
-    s += fmt::format(" **The held-out runs disagree with the tuning set**: there the tuned "
-                     "parameters are {}, so the tuning-set result does not carry over to them.",
-                     held_better ? "better" : "not better");
-  else
-    s += " The held-out runs agree with the tuning set.";
+  const bool held_better = t.mean < p.mean * (1 - kRegression) && worse.empty();
+  if (tuning_better && !held_better)
+    s += fmt::format(" **The held-out runs do not confirm the tuning-set gain**{}.",
+                     worse.empty() ? "" : ": the tuned parameters are worse than the paper's on " + worse);
+  else if (tuning_better)
+    s += " The held-out runs confirm the tuning-set gain on every held-out scenario.";
   return s + "\n";
+}
+
+/// Where the gain comes from: the scenarios that improved and those that did not, and any
+/// joint that is worse on every tuning variant.
+std::string gain_sentence(const TunedController& tc) {
+  std::string better, worse;
+  for (const auto& x : scenario_sums(tc.paper_outcomes, tc.tuned_outcomes)) {
+    if (!x.ok) continue;
+    if (x.tuned < x.paper * (1 - kRegression)) better += (better.empty() ? "" : ", ") + x.scenario;
+    if (x.tuned > x.paper * (1 + kRegression)) worse += (worse.empty() ? "" : ", ") + x.scenario;
+  }
+  std::string s;
+  if (!better.empty() && !worse.empty())
+    s = fmt::format("The gain comes from {} only; {} {} worse. ", better, worse,
+                    worse.find(',') == std::string::npos ? "is" : "are");
+  const std::size_t m = tc.tuned_outcomes.empty() ? 0 : tc.tuned_outcomes.front().metrics.iae.size();
+  for (std::size_t j = 0; j < m; ++j) {
+    double lo = INFINITY, hi = -INFINITY;
+    bool all_worse = !tc.tuned_outcomes.empty();
+    for (std::size_t i = 0; i < tc.tuned_outcomes.size() && i < tc.paper_outcomes.size(); ++i) {
+      const auto& a = tc.paper_outcomes[i];
+      const auto& b = tc.tuned_outcomes[i];
+      if (!a.ok || !b.ok || !(b.metrics.iae[j] > a.metrics.iae[j] * (1 + kRegression))) {
+        all_worse = false;
+        break;
+      }
+      const double r = 100.0 * (b.metrics.iae[j] / a.metrics.iae[j] - 1.0);
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+    }
+    if (all_worse)
+      s += fmt::format("IAE θ{} is worse on every tuning variant (+{:.1f} % to +{:.1f} %); the cost "
+                       "accepts it because θ{}'s error is small in rad·s. ",
+                       j + 1, lo, hi, j + 1);
+  }
+  return s;
 }
 
 }  // namespace
@@ -205,22 +270,28 @@ std::string tuning_headline(const TuningRunResult& run) {
     md += "**No candidate met every requirement**; the table shows the start point.\n\n";
   md += parameter_table(tc);
   md += fmt::format(
-      "\nSum over the joints of the model-following IAE, mean over each scenario's variants, "
-      "{} → tuned: {}. J (mean over scenarios of these ratios, lower is better) {} {} → "
-      "**tuned {} ({})**. {}\n\n",
-      start_name(tc), sums_sentence(tc), start_name(tc), cost_text(tc.paper_cost), cost_text(tc.tuned_cost),
-      percent(tc.tuned_cost, tc.paper_cost), requirements_verdict(tc));
+      "\nΣ IAE (the joints' model-following IAE added, in rad·s, averaged over each scenario's "
+      "variants), {} → tuned: {}. J, the mean over scenarios of the per-variant ratios tuned/paper "
+      "(lower is better): {} {} → **tuned {} ({})**. {}{}\n\n",
+      start_name(tc), sums_sentence(tc), start_name(tc), cost_text(tc.paper_cost),
+      cost_text(tc.tuned_cost), change_text(tc.tuned_cost, tc.paper_cost), gain_sentence(tc),
+      requirements_verdict(tc));
   md += held_out_sentence(run, 1, tc);
   if (run.pid) {
     const TunedController& p = *run.pid;
-    md += fmt::format(
-        "\nThe PID baseline, tuned with the same scenarios, requirements, budget and cost "
-        "({}): J {} ({} the tuned {}){}. ",
-        p.optimization.found_feasible ? "found a feasible point" : "**found no feasible point**",
-        cost_text(p.tuned_cost),
-        p.tuned_cost < tc.tuned_cost ? "better than" : "worse than", kind_name(tc.kind),
-        p.optimization.found_feasible ? "" : "; its start gains are shown");
-    if (run.validation_labels.size() > 2) md += held_out_sentence(run, 2, p);
+    if (!p.optimization.found_feasible)
+      md += "\n**The PID baseline found no gains meeting the requirements** with the same budget.\n";
+    else
+      md += fmt::format(
+          "\n**The PID baseline**, tuned with the same scenarios, requirements, budget and cost, "
+          "scores J = {}: {} the tuned {} ({}). ",
+          cost_text(p.tuned_cost),
+          p.tuned_cost < tc.tuned_cost * (1 - kRegression)   ? "**better than**"
+          : p.tuned_cost > tc.tuned_cost * (1 + kRegression) ? "worse than"
+                                                              : "level with",
+          kind_name(tc.kind), cost_text(tc.tuned_cost));
+    if (p.optimization.found_feasible && run.validation_labels.size() > 2)
+      md += held_out_sentence(run, 2, p);
   }
   if (!tc.skipped.empty()) {
     md += "\nSkipped for the time limit:";
@@ -235,26 +306,28 @@ std::string tuning_requirements_section(const TuningRunResult& run) {
   std::string md = "## Requirements\n\n";
   md += "Constraints on every tuning variant: a candidate that violates one is infeasible and "
         "never chosen. Margin = bound − value (negative = violated). A \"reference\" bound is "
-        "the value at the start point of the search on the same variant (the paper's parameters; "
-        "for the PID baseline its start gains), raised to the floor where that value is below "
-        "it.\n\n";
+        "the value of the paper's " + to_string(run.problem.reference_controller) +
+        " parameters on the same variant, raised to the floor where that value is below it: one "
+        "yardstick for every controller tuned here, the PID baseline included. Where the paper's "
+        "parameters do not sink at all, the margin is the floor itself. The sink is θ1's (the "
+        "joint gravity pulls down; Figs. 6–8).\n\n";
   const auto table = [&](const TunedController& t) {
     std::vector<std::vector<std::string>> rows;
     for (std::size_t i = 0; i < t.tuned_outcomes.size(); ++i) {
       const VariantOutcome& o = t.tuned_outcomes[i];
       for (std::size_t k = 0; k < o.checks.size(); ++k) {
         const RequirementCheck& c = o.checks[k];
-        std::string paper = "";
+        std::string start = "";
         if (i < t.paper_outcomes.size() && k < t.paper_outcomes[i].checks.size())
-          paper = fmt_sig(t.paper_outcomes[i].checks[k].value, 4);
+          start = fmt_sig(t.paper_outcomes[i].checks[k].value, 4);
         rows.push_back({pipe_free(c.requirement), o.scenario + " [" + o.variant + "]",
-                        c.joint ? std::to_string(c.joint) : "", paper, fmt_sig(c.value, 4),
+                        c.joint ? std::to_string(c.joint) : "", start, fmt_sig(c.value, 4),
                         fmt_sig(c.bound, 4), fmt_sig(c.margin, 3),
                         c.met() ? "met" : "**violated**"});
       }
     }
-    return markdown_table({"requirement", "variant", "joint", "start", "tuned", "bound", "margin",
-                           "verdict"},
+    return markdown_table({"requirement", "variant", "joint", start_name(t), "tuned", "bound",
+                           "margin", "verdict"},
                           rows);
   };
   md += "### " + kind_name(run.main.kind) + "\n\n" + table(run.main) + "\n";
@@ -347,8 +420,10 @@ std::string tuning_profiles_section(const TuningRunResult& run) {
       "A profile walks each parameter from the tuned value in steps of {} of its (log or linear) "
       "range, the others fixed, until J rises more than {} % above the tuned J = {} or a "
       "requirement fails. The range is where J stayed in that band; a parameter whose range "
-      "spans two steps or more is **not determined** by this cost: any value in the range serves "
-      "as well, and the recommendation says which one to take and why.\n\n",
+      "spans three steps or more is **not determined** by this cost (one step either side is the "
+      "profile's resolution): any value in the range serves as well, and the recommendation says "
+      "which one to take and why. The profiles move one parameter at a time, so they do not show "
+      "how parameters trade against each other.\n\n",
       fmt_sig(run.options.profile_step, 2), fmt_sig(100 * run.options.profile_tolerance, 2),
       cost_text(tc.tuned_cost));
   std::vector<std::vector<std::string>> rows;
@@ -361,7 +436,7 @@ std::string tuning_profiles_section(const TuningRunResult& run) {
              (pt.feasible || !std::isfinite(pt.cost) ? "" : " (violates)");
     }
     rows.push_back({p.name, fmt_sig(p.tuned, 4) + (p.tuned_at_bound ? " **at a bound**" : ""),
-                    fmt::format("[{}, {}]", fmt_sig(p.range_lower, 4), fmt_sig(p.range_upper, 4)),
+                    range_text(p),
                     p.undetermined ? "**not determined**" : "determined", pts,
                     fmt_sig(p.recommended, 4) + ": " + pipe_free(p.recommendation)});
   }
@@ -370,7 +445,8 @@ std::string tuning_profiles_section(const TuningRunResult& run) {
                        rows);
   if (!tc.recommended_x.empty())
     md += fmt::format(
-        "\nAll recommended values together: J = {} ({} vs the tuned J), requirements {}. {}\n",
+        "\nAll recommended values together: J = {} ({} vs the tuned J), requirements {} on the "
+        "tuning set (not run on the held-out set). {}\n",
         cost_text(tc.recommended_cost), percent(tc.recommended_cost, tc.tuned_cost),
         tc.recommended_feasible ? "met" : "**violated**",
         tc.recommended_feasible &&
@@ -384,11 +460,28 @@ std::string tuning_problem_section(const TuningRunResult& run) {
   const TunedController& tc = run.main;
   const ControllerSpec& b = tc.paper_spec;
   std::string md = "## Problem\n\n";
-  md += fmt::format("Controller **{}**; fixed parameters: α = {}, β = {}, ε = {}, ε0 = {}, γ = {}, "
-                    "τ = {}, d = {} (the paper's unless free above).\n\n",
-                    kind_name(tc.kind), fmt_sig(b.filters.alpha), fmt_sig(b.filters.beta),
-                    fmt_sig(b.filters.eps), fmt_sig(b.filters.eps0), fmt_sig(b.filters.gamma),
-                    fmt_sig(b.filters.tau), fmt_sig(b.d));
+  std::string fixed;
+  const auto add = [&](const char* name, const char* shown, double v) {
+    const auto& names = tc.optimization.names;
+    if (std::find(names.begin(), names.end(), name) != names.end()) return;
+    fixed += fmt::format("{}{} = {}", fixed.empty() ? "" : ", ", shown, fmt_sig(v));
+  };
+  if (tc.kind != ControllerKind::kPid) {
+    add("alpha", "α", b.filters.alpha);
+    add("beta", "β", b.filters.beta);
+    add("eps", "ε", b.filters.eps);
+    add("eps0", "ε0", b.filters.eps0);
+    if (tc.kind == ControllerKind::kType2) {
+      add("gamma", "γ", b.filters.gamma);
+      add("tau", "τ", b.filters.tau);
+    }
+    add("d", "d", b.d);
+  }
+  md += fmt::format("Controller **{}**{}.{}\n\n", kind_name(tc.kind),
+                    fixed.empty() ? "" : "; the parameters not tuned stay at the paper's: " + fixed,
+                    tc.kind == ControllerKind::kPid
+                        ? " The start gains are ours: the paper gives no PID gains."
+                        : "");
   std::vector<std::vector<std::string>> srow;
   for (const auto& s : run.problem.scenarios) {
     std::string vars;
@@ -411,7 +504,11 @@ std::string tuning_problem_section(const TuningRunResult& run) {
       "\nCost of one variant: c = {}·{} + {}·sink/max(sinkʳᵉᶠ, {} rad) + {}·|K_F slope|/max(|slopeʳᵉᶠ|, "
       "{}) + {}·Σ effort/Σ effortʳᵉᶠ, where ʳᵉᶠ is the same variant simulated with the paper's {} "
       "parameters. A scenario aggregates its variants, J is the weighted mean over scenarios. IAE "
-      "is of the model-following error θ̄ − θ (true angles), over the whole run.\n\n",
+      "is of the model-following error θ̄ − θ (true angles), over the whole run. The sink is the "
+      "largest −θ1 while r1 = 0 (how far the arm falls below the horizontal; Figs. 6–8). The "
+      "scenarios are the paper's (section IV-E): paper-normal 30/11 N m limits, paper-strict "
+      "20/7.3 N m, paper-strict-slow the same with t_s = 0.35 s, paper-noise paper-normal with "
+      "velocity noise (σ 2/3 rad/s, held 10 ms); the arm's own payload is 1 kg.\n\n",
       fmt_sig(w.iae), iae, fmt_sig(w.sink), fmt_sig(w.sink_floor), fmt_sig(w.windup),
       fmt_sig(w.windup_floor), fmt_sig(w.effort), to_string(run.problem.reference_controller));
   md += fmt::format(
@@ -446,6 +543,19 @@ Plot cost_plot(const TunedController& tc, const std::string& title) {
     }
   }
   p.series = {all, best};
+  // A log axis only when the costs span a decade; headroom so no point sits on the frame.
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : all.y) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  if (std::isfinite(lo) && hi > lo) {
+    p.log_y = hi / lo > 10.0;
+    const double pad = p.log_y ? 0.0 : 0.05 * (hi - lo);
+    p.y_min = p.log_y ? lo / 1.2 : lo - pad;
+    p.y_max = p.log_y ? hi * 1.2 : hi + pad;
+  }
+  p.title += " (dotted: start | global | local | refine)";
   long at = 0;  // stage boundaries as vertical lines
   for (const auto& s : tc.optimization.stages) {
     at += s.evaluations;
@@ -562,7 +672,8 @@ std::string tuning_reproducibility_section(const TuningRunResult& run) {
   const OptimizerOptions& oo = run.options.optimizer;
   std::string md = "## Reproducibility\n\n";
   md += fmt::format(
-      "- seed: {}\n- threads: {} (the result does not depend on it)\n- versions: {}\n"
+      "- seed: {}\n- threads: {} (the result does not depend on it: the same bits at 1 and 2 "
+      "threads, tested)\n- versions: {}\n"
       "- wall time: {:.1f} s (tuning {:.1f} s{})\n- command: `{}`\n",
       oo.seed, oo.threads, run.versions, run.wall_seconds, run.main.optimization.wall_seconds,
       run.pid ? fmt::format(", PID baseline {:.1f} s{}", run.pid->optimization.wall_seconds, oo.threads > 1 ? ", at the same time" : "")

@@ -113,7 +113,7 @@ double requirement_value(RequirementKind kind, int joint, const Metrics& m,
     case RequirementKind::kSink: return m.max_sink_theta1;
     case RequirementKind::kPeakTorque: return at(m.peak_applied_torque);
     case RequirementKind::kSaturatedFraction: return at(m.saturated_fraction);
-    case RequirementKind::kWindup: return std::abs(m.kf_norm_slope_last_third);
+    case RequirementKind::kWindup: return std::max(0.0, m.kf_norm_slope_last_third);  // growth
     case RequirementKind::kMaxError: return at(m.max_abs_error);
     case RequirementKind::kOvershoot:
       return steps && j < steps->size() ? (*steps)[j].overshoot_percent : 0.0;

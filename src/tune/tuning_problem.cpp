@@ -494,8 +494,8 @@ Expected<std::vector<RequirementCheck>> TuningObjective::check_requirements(
     const Requirement& req = problem_.requirements[r];
     if (!req.scenario.empty() && req.scenario != name) continue;
     const bool s = requirement_needs_steps(req.kind);
-    auto c = check_requirement(req, run.metrics, t.start, s ? &steps[r] : nullptr,
-                               s ? &t.start_steps[r] : nullptr);
+    auto c = check_requirement(req, run.metrics, t.reference, s ? &steps[r] : nullptr,
+                               s ? &t.reference_steps_info[r] : nullptr);
     out.insert(out.end(), c.begin(), c.end());
   }
   return out;
@@ -521,16 +521,6 @@ double TuningObjective::aggregate(const std::vector<double>& variant_costs) cons
   return num / den;
 }
 
-namespace {
-/// Whether two specifications simulate the same controller (kind and every parameter it uses).
-bool same_parameters(const ControllerSpec& a, const ControllerSpec& b) {
-  const FilterParameters &f = a.filters, &g = b.filters;
-  return a.kind == b.kind && a.d == b.d && f.alpha == g.alpha && f.beta == g.beta &&
-         f.eps == g.eps && f.eps0 == g.eps0 && f.gamma == g.gamma && f.tau == g.tau &&
-         a.kp == b.kp && a.ki == b.ki && a.kd == b.kd && a.anti_windup == b.anti_windup &&
-         !a.g_p && !b.g_p;
-}
-}  // namespace
 
 Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningProblem& problem,
                                                                    int threads) {
@@ -565,30 +555,14 @@ Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningP
       obj->tasks_.push_back({static_cast<int>(s), v.name, *sc, {}});
     }
   }
-  // The reference runs: the normalisers of every variant cost; and the start point's runs, the
-  // bounds of relative requirements, when the start is not the reference.
+  // The reference runs: the normalisers of every variant cost and the bounds of the relative
+  // requirements (one yardstick for every controller tuned against this reference).
   const ControllerSpec ref = ControllerSpec::paper(problem.reference_controller);
-  const ControllerSpec start = obj->spec_for(obj->space_.start());
-  const bool separate_start = !same_parameters(start, ref) && !problem.requirements.empty();
-  const int n = static_cast<int>(obj->tasks_.size());
-  std::vector<Expected<SimulationResult>> runs(obj->tasks_.size() * (separate_start ? 2 : 1),
-                                               Error{});
+  std::vector<Expected<SimulationResult>> runs(obj->tasks_.size(), Error{});
   pool.run(static_cast<int>(runs.size()), [&](int k) {
     runs[static_cast<std::size_t>(k)] = obj->simulate_on(
-        obj->tasks_[static_cast<std::size_t>(k % n)].sim_scenario, k < n ? ref : start,
-        obj->sim_options(0));
+        obj->tasks_[static_cast<std::size_t>(k)].sim_scenario, ref, obj->sim_options(0));
   });
-  for (int t = n; t < static_cast<int>(runs.size()); ++t) {
-    auto& task = obj->tasks_[static_cast<std::size_t>(t - n)];
-    if (!runs[static_cast<std::size_t>(t)])
-      return numerical_failure(fmt::format("the start point of {} failed on {}: {}",
-                                           to_string(problem.controller), task.sim_scenario.name,
-                                           runs[static_cast<std::size_t>(t)].message()));
-    task.start = runs[static_cast<std::size_t>(t)]->metrics;
-    auto steps = obj->step_envelopes(*runs[static_cast<std::size_t>(t)], task.sim_scenario);
-    if (!steps) return steps.error();
-    task.start_steps = std::move(*steps);
-  }
   double total_weight = 0;
   for (const auto& ts : problem.scenarios) total_weight += ts.weight;
   for (std::size_t t = 0; t < obj->tasks_.size(); ++t) {
@@ -598,12 +572,9 @@ Expected<std::shared_ptr<TuningObjective>> TuningObjective::create(const TuningP
           "reference controller {} at the paper's parameters failed on {}: {}",
           to_string(problem.reference_controller), task.sim_scenario.name, runs[t].message()));
     task.reference = runs[t]->metrics;
-    if (!separate_start) {
-      task.start = task.reference;
-      auto steps = obj->step_envelopes(*runs[t], task.sim_scenario);
-      if (!steps) return steps.error();
-      task.start_steps = std::move(*steps);
-    }
+    auto steps = obj->step_envelopes(*runs[t], task.sim_scenario);
+    if (!steps) return steps.error();
+    task.reference_steps_info = std::move(*steps);
     task.reference_steps = runs[t]->solver.steps;
     task.reference_rhs = runs[t]->solver.rhs_evaluations;
     const auto& ts = problem.scenarios[static_cast<std::size_t>(task.scenario)];

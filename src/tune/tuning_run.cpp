@@ -149,13 +149,17 @@ std::vector<double> row(const std::vector<Eigen::VectorXd>& v, int joint, std::s
 }  // namespace
 
 std::vector<TuningScenario> TuningRunOptions::default_validation() {
+  // Only runs the default tuning set does not contain: other payloads (the arm's own is 1 kg,
+  // the tuning set adds 1.5 kg on paper-normal only) and the noise runs with unseen seeds.
   using V = ScenarioVariant;
-  TuningScenario normal{"paper-normal", std::nullopt, {}, Aggregation::kMean, 1.0};
-  normal.variants = {V{"nominal", std::nullopt, std::nullopt, std::nullopt},
-                     V{"payload 0.5 kg", 0.5, std::nullopt, std::nullopt},
-                     V{"payload 2 kg", 2.0, std::nullopt, std::nullopt}};
-  TuningScenario strict{"paper-strict", std::nullopt, {}, Aggregation::kMean, 1.0};
-  TuningScenario slow{"paper-strict-slow", std::nullopt, {}, Aggregation::kMean, 1.0};
+  const auto payloads = [](std::vector<double> kg) {
+    std::vector<V> v;
+    for (double m : kg) v.push_back(V{fmt::format("payload {} kg", format_number(m)), m, std::nullopt, std::nullopt});
+    return v;
+  };
+  TuningScenario normal{"paper-normal", std::nullopt, payloads({0.5, 2.0}), Aggregation::kMean, 1.0};
+  TuningScenario strict{"paper-strict", std::nullopt, payloads({0.5, 1.5}), Aggregation::kMean, 1.0};
+  TuningScenario slow{"paper-strict-slow", std::nullopt, payloads({1.5}), Aggregation::kMean, 1.0};
   TuningScenario noise{"paper-noise", std::nullopt, {}, Aggregation::kMean, 1.0};
   noise.variants = {V{"noise seed 3", std::nullopt, std::nullopt, 3},
                     V{"noise seed 4", std::nullopt, std::nullopt, 4}};

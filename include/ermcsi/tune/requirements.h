@@ -18,7 +18,7 @@ enum class RequirementKind {
   kSink,               ///< largest θ_1 sink while r_1 = 0 (Figs. 6–8), rad; joint 1 only
   kPeakTorque,         ///< max |sat(u_i)|, N m
   kSaturatedFraction,  ///< time with |u_i| >= u_Li over the run length, [0, 1]
-  kWindup,             ///< |slope of ‖K_F‖_F| over the last third (Fig. 9), gain units/s
+  kWindup,             ///< growth max(0, slope) of ‖K_F‖_F over the last third (Fig. 9), 1/s
   kMaxError,           ///< max |θ̄_i − θ_i|, rad: the envelope of the model-following error
   kOvershoot,          ///< largest overshoot of θ_i over its reference steps, % of the step
   kSettlingTime,       ///< largest time for θ_i to stay within the band of its reference steps, s
@@ -39,9 +39,10 @@ struct Requirement {
   /// 1-based joint, [1, dof]; 0 = every joint (each joint is then checked on its own). kSink and
   /// kWindup have no joint (0 or 1 only).
   int joint = 0;
-  /// Absolute bound in the metric's unit, [0, inf). Unset: "no worse than the start point of
-  /// the search on the same variant" (the paper's parameters; a PID baseline's start gains),
-  /// i.e. bound = max(start value, floor) + slack.
+  /// Absolute bound in the metric's unit, [0, inf). Unset: "no worse than the reference
+  /// controller at its paper parameters on the same variant" (TuningProblem::
+  /// reference_controller, the paper's type 1 by default), i.e. bound = max(reference value,
+  /// floor) + slack.
   std::optional<double> bound;
   double floor = 0.0;  ///< unit of the metric, [0, inf); relative bounds only
   double slack = 0.0;  ///< unit of the metric, [0, inf); relative bounds only
@@ -76,7 +77,7 @@ struct RequirementCheck {
 double requirement_value(RequirementKind kind, int joint, const Metrics& m,
                          const std::vector<StepEnvelope>* steps);
 
-/// Checks `req` on one variant: `m` of the candidate, `ref` of the start point.
+/// Checks `req` on one variant: `m` of the candidate, `ref` of the reference controller.
 std::vector<RequirementCheck> check_requirement(const Requirement& req, const Metrics& m,
                                                 const Metrics& ref,
                                                 const std::vector<StepEnvelope>* steps,
@@ -91,8 +92,8 @@ double total_violation(const std::vector<RequirementCheck>& checks);
 /// no worse than the reference (the default without "<="). Errors name `field`.
 Expected<Requirement> parse_requirement(const std::string& text, const std::string& field);
 
-/// The default requirement set: the θ_1 sink no worse than the start point (the paper's
-/// parameters) on every variant, with a floor of 5 mrad (0.3°) where the start does not sink.
+/// The default requirement set: the θ_1 sink no worse than the paper's parameters on every
+/// variant, with a floor of 5 mrad (0.3°) where they do not sink at all.
 std::vector<Requirement> default_requirements();
 
 }  // namespace ermcsi

@@ -94,7 +94,9 @@ struct TuningProblem {
   std::vector<TuningScenario> scenarios;
   CostWeights weights;
   /// Bounds every candidate must meet on every variant; a violation makes it infeasible
-  /// (requirements.h). Default: the θ_1 sink no worse than the paper's parameters.
+  /// (requirements.h). Relative bounds compare with the reference controller at its paper
+  /// parameters on the same variant, for every controller tuned (a PID baseline included).
+  /// Default: the θ_1 sink no worse than the paper's type 1.
   std::vector<Requirement> requirements = default_requirements();
   /// The controller whose paper parameters normalise the cost (so a tuned PID and a tuned
   /// type 1 are scored on one scale). Default type 1.
@@ -208,13 +210,9 @@ class TuningObjective : public Objective {
     Metrics reference;
     long reference_steps = 0;  ///< integrator steps of the reference run
     long reference_rhs = 0;    ///< right-hand-side calls of the reference run (its cost)
-    /// What "no worse than the reference" requirements compare with: the tuned controller at
-    /// its start point (the paper's parameters; a PID baseline's start gains). The same run as
-    /// `reference` when the start point is the reference controller's paper parameters.
-    Metrics start{};
-    /// Per requirement (empty for kinds that need no step response): the start point's worst
+    /// Per requirement (empty for kinds that need no step response): the reference run's worst
     /// step-response characteristics per joint.
-    std::vector<std::vector<StepEnvelope>> start_steps{};
+    std::vector<std::vector<StepEnvelope>> reference_steps_info{};
   };
   const std::vector<Task>& tasks() const { return tasks_; }
   /// Simulator options for a run whose reference needed `reference_steps` steps (the step
@@ -223,7 +221,7 @@ class TuningObjective : public Objective {
   /// The variant cost c of `m` against reference `ref` (CostWeights).
   double variant_cost(const Metrics& m, const Metrics& ref) const;
   /// The requirements that apply to the scenario of `task`, checked on the run `run` against
-  /// the task's start point (Task::start, Task::start_steps).
+  /// the task's reference run (Task::reference, Task::reference_steps_info).
   Expected<std::vector<RequirementCheck>> check_requirements(int task,
                                                              const SimulationResult& run) const;
   /// Per requirement: the worst step-response characteristics of each joint of `run` (which
