@@ -36,7 +36,8 @@ done
 run ermcsi-tune simulate --paper-report reports/paper/simulation.md "${pid_flags[@]}"
 run ermcsi-tune run
 # Type 2 beside type 1: its G_P is never OSP (filters.md), so it is tuned with the waiver, flagged.
-run ermcsi-tune run --controller type2 --waive-osp --no-pid-baseline --report reports/paper/tuning-type2.md
+run ermcsi-tune run --controller type2 --waive-osp --no-pid-baseline --max-evals 60 \
+  --report reports/paper/tuning-type2.md
 # The shipped robots (robots/*.urdf): design, filter verdicts as above, and the closed loop.
 for urdf in robots/*.urdf; do
   name=$(basename "$urdf" .urdf)

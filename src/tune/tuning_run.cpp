@@ -376,10 +376,14 @@ Status tune_controllers(const TuningProblem& problem, const TuningRunOptions& op
     if (!po.checkpoint_path.empty()) po.checkpoint_path += ".pid";
   }
   Expected<TunedController> main = Error{}, tuned_pid = Error{};
-  const auto run_pid = [&] { tuned_pid = tune_one(pid, options, po, pool); };
+  const auto run_pid = [&] {
+    tuned_pid = tune_one(pid, options, po, pool);
+    show(options, "pid", "done");
+  };
   if (want_pid && pool.threads() > 1) {
     std::thread t(run_pid);
     main = tune_one(problem, options, options.optimizer, pool);
+    show(options, to_string(problem.controller), "done");
     t.join();
   } else {
     main = tune_one(problem, options, options.optimizer, pool);
