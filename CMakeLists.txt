@@ -76,6 +76,14 @@ find_package(Ceres REQUIRED CONFIG)
 find_package(urdfdom REQUIRED CONFIG)     # URDF parsing (robot stage, private)
 find_package(orocos_kdl REQUIRED CONFIG)  # rigid-body dynamics of URDF chains (robot stage, private)
 include(cmake/ermcsiOrocosKDL.cmake)      # gives orocos_kdl's bare library name a target
+# Open MPI for distributed campaigns (libopenmpi-dev): on when found; a plain start is one rank.
+# Only MPI's C API is used, from C++ (the deprecated C++ bindings are skipped).
+set(MPI_CXX_SKIP_MPICXX TRUE)
+find_package(MPI QUIET COMPONENTS CXX)
+option(ERMCSI_WITH_MPI "Distribute campaigns over MPI ranks (needs an MPI library)" ${MPI_CXX_FOUND})
+if(ERMCSI_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # ermcsi/version.h: the version, and the commit at configure time ("unknown" outside git).
 set(ERMCSI_GIT_COMMIT "unknown")

@@ -1,5 +1,5 @@
 # One library per stage, in dependency order: a stage links only the stages before it, so
-# the one-way architecture (core -> verify -> design -> robot -> sim -> tune -> studies -> report
+# the one-way architecture (core -> verify -> design -> robot -> sim -> tune -> campaign -> studies -> report
 # -> config) is enforced by the link graph rather than by convention.
 function(ermcsi_stage name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
@@ -27,7 +27,7 @@ function(ermcsi_stage name)
   target_link_libraries(ermcsi_${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
-set(stages core verify design robot sim tune studies report config)
+set(stages core verify design robot sim tune campaign studies report config)
 set(ERMCSI_STAGES "")
 foreach(stage IN LISTS stages)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)

@@ -17,6 +17,7 @@ inline constexpr double kMaxDuration = 1e6;      ///< simulated time per run, s
 inline constexpr double kMaxSamples = 1e8;       ///< controller samples / noise holds per run
 inline constexpr long long kMaxEvaluations = 10'000'000;  ///< simulations per tuning run
 inline constexpr long long kMaxThreads = 256;             ///< worker threads
+inline constexpr long long kMaxCampaignSamples = 1'000'000;  ///< samples per robustness campaign
 
 /// " (a resource limit: raise ermcsi::limits::<constant> in include/ermcsi/core/limits.h and
 /// rebuild)", appended to the range message of a field bounded by a resource limit.
