@@ -5,6 +5,8 @@ ermcsi_stage(config
     design_config.cpp
     tuning_config.cpp
     scenario_config.cpp
+    campaign_toml.cpp
+    campaign_config.cpp
     controller_keys.cpp
     design_file.cpp
     tuned_controller_file.cpp
