@@ -1,6 +1,6 @@
 # The report stage renders the result structs of every earlier stage.
 set(report_deps ermcsi_core nlohmann_json::nlohmann_json)
-foreach(stage verify design sim tune studies)
+foreach(stage verify design sim tune campaign studies)
   if(TARGET ermcsi_${stage})
     list(APPEND report_deps ermcsi_${stage})
   endif()
@@ -16,4 +16,6 @@ ermcsi_stage(report
     tuning_report_sections.cpp
     simulation_report.cpp
     robot_report.cpp
+    campaign_report.cpp
+    campaign_markdown.cpp
   DEPS ${report_deps})

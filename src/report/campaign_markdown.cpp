@@ -1,0 +1,188 @@
+// The Markdown report of a campaign: settings, outcomes, a statistics table per controller,
+// requirement-violation probabilities, paired differences, and a histogram and an ECDF per metric
+// with every controller overlaid (svg_plot.h).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "ermcsi/report/campaign_report.h"
+#include "ermcsi/report/svg_plot.h"
+
+namespace ermcsi {
+
+namespace {
+
+std::vector<double> completed_values(const CampaignResult& r, int k, int metric) {
+  std::vector<double> x;
+  for (const SampleRecord& s : r.records)
+    if (s.controller == k && s.termination == Termination::kCompleted) x.push_back(s.metrics[metric]);
+  std::sort(x.begin(), x.end());
+  return x;
+}
+
+std::string axis_label(int metric) {
+  const std::string& unit = sample_metric_units()[metric];
+  return unit.empty() ? sample_metric_names()[metric]
+                      : fmt::format("{} ({})", sample_metric_names()[metric], unit);
+}
+
+bool heavy_tailed(double lo, double hi) { return lo > 0 && hi / lo > 50; }
+
+// Smallest and largest completed value over every controller; *n = the largest sample count.
+std::pair<double, double> pooled_range(const CampaignSpec& spec, const CampaignResult& r,
+                                       int metric, size_t* n) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t k = 0; k < spec.controllers.size(); ++k) {
+    const auto x = completed_values(r, static_cast<int>(k), metric);
+    if (x.empty()) continue;
+    lo = std::min(lo, x.front());
+    hi = std::max(hi, x.back());
+    *n = std::max(*n, x.size());
+  }
+  return {lo, hi};
+}
+
+// Histogram with a common bin grid (Sturges' rule on the pooled samples), as staircases.
+Plot histogram(const CampaignSpec& spec, const CampaignResult& r, int metric) {
+  Plot p;
+  p.title = "Histogram of " + sample_metric_names()[metric];
+  p.x_label = axis_label(metric);
+  p.y_label = "samples";
+  size_t n = 0;
+  auto [lo, hi] = pooled_range(spec, r, metric, &n);
+  if (n == 0) return p;
+  if (hi <= lo) hi = lo + (lo == 0 ? 1.0 : std::abs(lo) * 1e-6);
+  // Heavy tails (a few samples far out) get logarithmic bins, or everything sits in one bin.
+  p.log_x = heavy_tailed(lo, hi);
+  const auto scale = [&](double v) { return p.log_x ? std::log(v) : v; };
+  const int bins = static_cast<int>(std::ceil(std::log2(static_cast<double>(n)))) + 1;
+  const double a = scale(lo), w = (scale(hi) - a) / bins;
+  for (size_t k = 0; k < spec.controllers.size(); ++k) {
+    const auto x = completed_values(r, static_cast<int>(k), metric);
+    if (x.empty()) continue;
+    std::vector<double> count(bins, 0.0);
+    for (double v : x) count[std::clamp(static_cast<int>((scale(v) - a) / w), 0, bins - 1)] += 1.0;
+    PlotSeries s;
+    s.label = spec.controllers[k].name;
+    s.step = true;
+    for (int b = 0; b <= bins; ++b) {
+      s.x.push_back(p.log_x ? std::exp(a + b * w) : a + b * w);
+      s.y.push_back(count[std::min(b, bins - 1)]);
+    }
+    p.series.push_back(std::move(s));
+  }
+  p.y_min = 0.0;
+  return p;
+}
+
+Plot ecdf(const CampaignSpec& spec, const CampaignResult& r, int metric) {
+  Plot p;
+  p.title = "Empirical CDF of " + sample_metric_names()[metric];
+  p.x_label = axis_label(metric);
+  p.y_label = "fraction of samples <= x";
+  p.y_min = 0.0;
+  p.y_max = 1.0;
+  size_t n = 0;
+  const auto [lo, hi] = pooled_range(spec, r, metric, &n);
+  p.log_x = n > 0 && heavy_tailed(lo, hi);
+  for (size_t k = 0; k < spec.controllers.size(); ++k) {
+    const auto x = completed_values(r, static_cast<int>(k), metric);
+    if (x.empty()) continue;
+    PlotSeries s;
+    s.label = spec.controllers[k].name;
+    s.step = true;
+    s.x.push_back(x.front());  // the staircase starts at 0
+    s.y.push_back(0.0);
+    for (size_t i = 0; i < x.size(); ++i) {
+      s.x.push_back(x[i]);
+      s.y.push_back(static_cast<double>(i + 1) / static_cast<double>(x.size()));
+    }
+    p.series.push_back(std::move(s));
+  }
+  for (const Requirement& q : spec.requirements)
+    if (sample_metric_index(q.metric) == metric) p.vlines.push_back(q.threshold);
+  return p;
+}
+
+std::string interval_cell(const Interval& i) {
+  return fmt::format("{} [{}, {}]", fmt_sig(i.value, 4), fmt_sig(i.lower, 4), fmt_sig(i.upper, 4));
+}
+
+std::string statistics_section(const CampaignResult& r) {
+  std::string md;
+  for (const ControllerResult& c : r.controllers) {
+    md += fmt::format("### {}\n\n{} completed, {} diverged, {} too slow; P(failure) = {}\n\n", c.name,
+                      c.completed, c.diverged, c.too_slow, interval_cell(c.failure_probability));
+    std::vector<std::vector<std::string>> rows;
+    for (const MetricResult& m : c.metrics) {
+      const DistributionSummary& s = m.summary;
+      if (s.n == 0) continue;
+      rows.push_back({m.metric, interval_cell(s.mean), fmt_sig(s.sd, 4), interval_cell(s.q05),
+                      interval_cell(s.q50), interval_cell(s.q95),
+                      fmt::format("{} (#{})", fmt_sig(m.worst_value, 4), m.worst_sample)});
+    }
+    md += markdown_table({"metric", "mean [95 % CI]", "sd", "5 % [CI]", "50 % [CI]", "95 % [CI]",
+                          "worst (sample)"}, rows) + "\n";
+    rows.clear();
+    for (const RequirementResult& q : c.requirements)
+      rows.push_back({fmt::format("{} <= {}", q.requirement.metric, fmt_sig(q.requirement.threshold)),
+                      fmt::format("{} of {}", q.violations, q.n), interval_cell(q.probability)});
+    if (!rows.empty())
+      md += markdown_table({"requirement", "violated", "P(violated) [Wilson 95 %]"}, rows) + "\n";
+  }
+  return md;
+}
+
+std::string differences_section(const CampaignResult& r) {
+  std::vector<std::vector<std::string>> rows;
+  for (const PairedDifference& d : r.differences)
+    if (d.n > 0)
+      rows.push_back({fmt::format("{} − {}", d.controller, d.baseline), d.metric,
+                      std::to_string(d.n), interval_cell(d.mean_difference),
+                      interval_cell(d.median_difference), interval_cell(d.probability_better)});
+  if (rows.empty()) return "";
+  return "## Paired differences (same samples)\n\n" +
+         markdown_table({"pair", "metric", "pairs", "mean difference [CI]", "median difference [CI]",
+                         "P(better) [Wilson]"}, rows) + "\n";
+}
+
+}  // namespace
+
+std::vector<ReportFile> campaign_report_files(const CampaignSpec& spec, const CampaignResult& r,
+                                              const std::string& path, const std::string& command) {
+  const ClosedLoopSpec& nominal = spec.controllers.at(0).nominal;
+  std::string md = fmt::format("# Robustness campaign: {} on {}\n\n", nominal.scenario.name,
+                               nominal.robot.name());
+  md += fmt::format("Regenerate with `{}`.\n\n", command);
+  md += fmt::format("{} of {} samples ({} design, seed {}), {} s simulated each, {} controller(s) "
+                    "on the same samples; wall time {:.0f} s on this machine.\n\n",
+                    r.finished, r.samples, to_string(spec.sampling), spec.seed,
+                    fmt_sig(nominal.scenario.duration), spec.controllers.size(), r.wall_seconds);
+  md += "Uncertain quantities:\n\n";
+  for (const Uncertainty& u : spec.uncertainties) md += "- " + u.describe() + "\n";
+  md += "\nStatistics are over the completed samples; intervals are 95 % percentile-bootstrap "
+        "(1000 resamples) for the mean and quantiles and Wilson score intervals for "
+        "probabilities. A sample that did not complete violates every requirement.\n\n"
+        "## Statistics per controller\n\n" + statistics_section(r) + differences_section(r) +
+        "## Distributions\n\n";
+  std::vector<ReportFile> files;
+  const std::filesystem::path base(path);
+  const std::string stem = (base.parent_path() / base.stem()).string();
+  const ControllerKind kind = nominal.controller.kind;
+  for (int i = 0; i < static_cast<int>(sample_metric_names().size()); ++i) {
+    const auto x0 = completed_values(r, 0, i);
+    if (!sample_metric_applies(i, kind) || x0.empty() || x0.front() == x0.back()) continue;
+    for (const char* which : {"hist", "ecdf"}) {
+      const std::string file = fmt::format("{}-{}-{}.svg", stem, sample_metric_names()[i], which);
+      files.push_back({file, render_svg(which[0] == 'h' ? histogram(spec, r, i) : ecdf(spec, r, i))});
+      md += fmt::format("![{} {}]({})\n", sample_metric_names()[i], which, relative_link(path, file));
+    }
+    md += "\n";
+  }
+  files.push_back({path, md});
+  return files;
+}
+
+}  // namespace ermcsi
