@@ -34,7 +34,7 @@ add_dependencies(paper ermcsi-design)
 add_dependencies(paper ermcsi-verify)
 
 # ermcsi-tune: `simulate` (issue 4) and, once the tune stage exists, `run` (issue 5).
-add_executable(ermcsi-tune ermcsi-tune.cpp tune_simulate_cmd.cpp)
+add_executable(ermcsi-tune ermcsi-tune.cpp tune_simulate_cmd.cpp tune_campaign_cmd.cpp)
 target_link_libraries(ermcsi-tune PRIVATE ermcsi_cli)
 if(TARGET ermcsi_tune AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tune_run_cmd.cpp)
   target_sources(ermcsi-tune PRIVATE tune_run_cmd.cpp robot_report_cmd.cpp)

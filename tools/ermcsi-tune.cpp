@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, std::function<int()>>> subs;
   subs.emplace_back(nullptr, add_simulate_command(app, command));
   subs.back().first = app.get_subcommands({}).back();
+  subs.emplace_back(nullptr, add_campaign_command(app, command));
+  subs.back().first = app.get_subcommands({}).back();
 #ifdef ERMCSI_HAVE_TUNE_RUN
   subs.emplace_back(nullptr, add_run_command(app, command));
   subs.back().first = app.get_subcommands({}).back();

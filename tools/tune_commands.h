@@ -12,5 +12,6 @@ namespace ermcsi::cli {
 std::function<int()> add_simulate_command(CLI::App& app, const std::string& command);
 std::function<int()> add_run_command(CLI::App& app, const std::string& command);
 std::function<int()> add_robot_report_command(CLI::App& app, const std::string& command);
+std::function<int()> add_campaign_command(CLI::App& app, const std::string& command);
 
 }  // namespace ermcsi::cli
