@@ -69,3 +69,17 @@ endif()
 
 add_subdirectory(bad_input)
 add_subdirectory(install)
+
+# The campaign under mpirun (2 ranks on loopback) gives the single-process bytes.
+if(ERMCSI_WITH_MPI AND MPIEXEC_EXECUTABLE AND TARGET ermcsi-tune)
+  add_test(NAME "campaign: 2 MPI ranks give the single-process JSON"
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:ermcsi-tune> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi-campaign
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_mpi_campaign.cmake)
+  set_tests_properties("campaign: 2 MPI ranks give the single-process JSON" PROPERTIES
+                       LABELS campaign TIMEOUT 300
+                       # Open MPI's own allocations at MPI_Init are not freed by design; LSan
+                       # (the sanitizer build) would report them. Our code's leaks are checked by
+                       # every other campaign test.
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
