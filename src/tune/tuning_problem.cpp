@@ -630,9 +630,10 @@ TaskOutcome TuningObjective::evaluate_task(const std::vector<double>& x, int tas
   out.violation = total_violation(checks);
   for (const auto& c : checks)
     if (!c.met()) {
-      out.violated = fmt::format("{} violated on {} (joint {}): {} > {}", c.requirement,
-                                 t.sim_scenario.name, c.joint, format_number(c.value),
-                                 format_number(c.bound));
+      out.violated = fmt::format("{} violated on {}{}: {:.4g} > {:.4g}", c.requirement,
+                                 t.sim_scenario.name,
+                                 c.joint ? fmt::format(" (joint {})", c.joint) : std::string(),
+                                 c.value, c.bound);
       break;
     }
   out.values = {variant_cost(m, t.reference), m.max_sink_theta1};
