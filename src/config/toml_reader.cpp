@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <toml++/toml.h>
@@ -55,21 +56,6 @@ bool as_number(const toml::node& node, double* out) {
 
 }  // namespace
 
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 Expected<TomlDocument> TomlDocument::parse(const std::string& text, const std::string& source) {
   TomlDocument doc;
   doc.source_ = source;
@@ -118,6 +104,40 @@ std::string TableReader::location(const toml::node* node) const {
 
 Error TableReader::error_at(const std::string& key, const std::string& message) const {
   return invalid_input(fmt::format("{}: {}: {}", location(table_->get(key)), field(key), message));
+}
+
+Error TableReader::locate(const Error& error) const {
+  const std::string& msg = error.message;
+  const std::size_t colon = msg.find(": ");
+  if (colon == std::string::npos) return error;
+  const std::string path = msg.substr(0, colon);
+  // Walk "a.b[2].c": keys separated by '.', each optionally indexed (1-based) into an array.
+  const toml::node* node = nullptr;
+  const toml::table* table = table_;
+  std::size_t pos = 0;
+  while (pos <= path.size()) {
+    std::size_t end = path.find('.', pos);
+    if (end == std::string::npos) end = path.size();
+    std::string key = path.substr(pos, end - pos);
+    long index = 0;
+    if (const std::size_t open = key.find('['); open != std::string::npos) {
+      index = std::strtol(key.c_str() + open + 1, nullptr, 10);
+      key = key.substr(0, open);
+      if (index < 1) return error;
+    }
+    if (table == nullptr || key.empty()) return error;
+    node = table->get(key);
+    if (node == nullptr) return error;
+    if (index > 0) {
+      const toml::array* array = node->as_array();
+      if (array == nullptr || static_cast<std::size_t>(index) > array->size()) return error;
+      node = array->get(static_cast<std::size_t>(index - 1));
+    }
+    table = node->as_table();
+    pos = end + 1;
+  }
+  return Error{error.code,
+               fmt::format("{}: {}: {}", location(node), join(prefix_, path), msg.substr(colon + 2))};
 }
 
 Status TableReader::get_number(const std::string& key, double* out) const {
@@ -258,20 +278,14 @@ Status TableReader::finish() const {
       const std::string key(k.str());
       const std::string path = join(prefix, key);
       if (tracker_->asked.count(path) == 0) {
-        std::string best;
-        size_t best_distance = 3;  // suggest only near misses
+        std::vector<std::string> siblings;
         for (const auto& asked : tracker_->asked) {
           const size_t dot = asked.rfind('.');
           const std::string parent = dot == std::string::npos ? "" : asked.substr(0, dot);
-          const std::string leaf = dot == std::string::npos ? asked : asked.substr(dot + 1);
-          if (parent != prefix) continue;
-          const size_t d = edit_distance(key, leaf);
-          if (d < best_distance) {
-            best_distance = d;
-            best = leaf;
-          }
+          if (parent == prefix)
+            siblings.push_back(dot == std::string::npos ? asked : asked.substr(dot + 1));
         }
-        const std::string hint = best.empty() ? "" : fmt::format(" (did you mean '{}'?)", best);
+        const std::string hint = did_you_mean(key, siblings);
         const auto& begin = k.source().begin;  // the key itself, not its value
         const std::string where =
             begin ? fmt::format("{}:{}:{}", source_, begin.line, begin.column) : source_;

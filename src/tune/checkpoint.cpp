@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "ermcsi/core/file_io.h"
+#include "ermcsi/core/fingerprint.h"
 
 namespace ermcsi {
 namespace {
@@ -69,9 +70,9 @@ Expected<std::vector<CheckpointRecord>> read_checkpoint(const std::string& path,
           fmt::format("--checkpoint: '{}' is not an ermcsi-tune checkpoint (bad header)", path));
     if (header.value("fingerprint", "") != fingerprint)
       return invalid_input(fmt::format(
-          "--checkpoint: '{}' was written for a different problem or optimiser settings ({}); "
-          "use another --checkpoint or drop --resume",
-          path, header.value("fingerprint", "?")));
+          "--checkpoint: '{}' was written for a different problem or optimiser settings "
+          "(checkpoint ≠ this run: {}); use another --checkpoint or drop --resume",
+          path, fingerprint_difference(header.value("fingerprint", "?"), fingerprint)));
   } catch (const std::exception&) {
     return invalid_input(
         fmt::format("--checkpoint: '{}' is not an ermcsi-tune checkpoint (bad header)", path));

@@ -2,6 +2,9 @@
 
 #include "ermcsi/config/toml_reader.h"
 
+#include <optional>
+#include <string>
+
 using namespace ermcsi;
 
 TEST_CASE("TableReader reads typed values and leaves defaults for absent keys", "[config][toml]") {
@@ -75,4 +78,31 @@ TEST_CASE("arrays of tables are tracked per entry", "[config][toml]") {
   REQUIRE_FALSE(s.ok());
   CHECK(s.message().find("unknown key 'joint[2].typo'") != std::string::npos);
   CHECK(edit_distance("kitten", "sitting") == 3);
+}
+
+TEST_CASE("TableReader::locate puts a validation error at its value", "[config][toml]") {
+  auto doc = ermcsi::TomlDocument::parse(
+      "[scenario]\nduration = -2\ntorque_limits = [30, -1]\n[scenario.noise]\nhold = 0\n"
+      "[[scenario.reference]]\nperiod = 0\n",
+      "c.toml");
+  REQUIRE(doc);
+  ermcsi::TableReader root(*doc);
+  std::optional<ermcsi::TableReader> sc;
+  REQUIRE(root.get_table("scenario", &sc).ok());
+  REQUIRE(sc);
+  const auto at = [&](const std::string& message) {
+    return sc->locate(ermcsi::invalid_input(message)).message;
+  };
+  CHECK(at("duration: value -2 is outside (0, 1e6]") ==
+        "c.toml:2:12: scenario.duration: value -2 is outside (0, 1e6]");
+  CHECK(at("torque_limits[2]: value -1 N m is outside (0, inf]") ==
+        "c.toml:3:22: scenario.torque_limits[2]: value -1 N m is outside (0, inf]");
+  CHECK(at("noise.hold: value 0 is outside (0, inf)") ==
+        "c.toml:5:8: scenario.noise.hold: value 0 is outside (0, inf)");
+  CHECK(at("reference[1].period: value 0 is outside (0, inf)") ==
+        "c.toml:7:10: scenario.reference[1].period: value 0 is outside (0, inf)");
+  // A field the file does not hold (a default, or a flag) is left as it is.
+  CHECK(at("zeta: value 0 is outside (0, inf)") == "zeta: value 0 is outside (0, inf)");
+  CHECK(at("torque_limits[3]: x") == "torque_limits[3]: x");
+  CHECK(at("no field here") == "no field here");
 }

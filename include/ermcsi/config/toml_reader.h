@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ermcsi/core/status.h"
+#include "ermcsi/core/suggest.h"  // edit_distance, did_you_mean
 
 namespace toml {
 inline namespace v3 {
@@ -70,6 +71,13 @@ class TableReader {
   /// An input error located at `key` ("file:line:col: prefix.key: message").
   Error error_at(const std::string& key, const std::string& message) const;
 
+  /// A validation error of values read from this table, located in the file: when `error`'s
+  /// message starts with a field path relative to this table ("duration: …",
+  /// "torque_limits[2]: …", "noise.hold: …", "reference[1].period: …") that exists in the
+  /// document, the result reads "file:line:col: prefix.path: …" at that value; otherwise `error`
+  /// is returned unchanged.
+  Error locate(const Error& error) const;
+
   /// Error naming the first key of the whole document that was never asked for, with the closest
   /// asked-for sibling as a suggestion. Call once, on the root reader, after reading everything.
   Status finish() const;
@@ -88,8 +96,5 @@ class TableReader {
   std::string source_;
   std::shared_ptr<Tracker> tracker_;
 };
-
-/// Levenshtein distance (for "did you mean" suggestions).
-size_t edit_distance(const std::string& a, const std::string& b);
 
 }  // namespace ermcsi
