@@ -197,6 +197,15 @@ Expected<Eigen::MatrixXd> parse_matrix_text(std::string_view text, const std::st
   return m;
 }
 
+Expected<Eigen::MatrixXd> read_matrix_argument(const std::string& text, const std::string& field) {
+  const std::size_t first = text.find_first_not_of(" \t");
+  if (first != std::string::npos && text[first] == '[')
+    return parse_matrix_text(text, field);  // errors read "--A:1: ..."
+  auto m = read_matrix_file(text);
+  if (!m) return Error{m.error().code, field + ": " + m.message()};
+  return m;
+}
+
 Expected<Eigen::MatrixXd> read_matrix_file(const std::string& path) {
   auto text = read_text_file(path);
   if (!text) return text.error();

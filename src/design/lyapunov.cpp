@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 #include "ermcsi/core/checks.h"
@@ -205,6 +206,73 @@ Expected<LyapunovSolution> solve_lyapunov(const Eigen::MatrixXd& A, const Eigen:
   }
   s.condition = pnorm > 0.0 ? inverse_norm * denom / pnorm : inverse_norm * 2.0 * A.norm();
   return s;
+}
+
+Status LyapOptions::Validate() const {
+  ERMCSI_RETURN_IF_ERROR(solver.Validate());
+  return require_in_range("residual_tolerance", residual_tolerance, 0.0, 1e-3, true, false);
+}
+
+Expected<LyapResult> lyap(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
+                          const LyapOptions& options) {
+  ERMCSI_RETURN_IF_ERROR(options.Validate());
+  ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
+  LyapResult r;
+  const Eigen::EigenSolver<Eigen::MatrixXd> eig(A, false);
+  if (eig.info() != Eigen::Success)
+    return numerical_failure("lyap: the eigenvalues of A did not converge");
+  r.eigenvalues = eig.eigenvalues();
+  r.spectral_abscissa = r.eigenvalues.real().maxCoeff();
+  r.hurwitz = r.spectral_abscissa < 0.0;
+  auto s = solve_lyapunov(A, Q, options.solver);
+  if (!s) return s.error();
+  r.solution = std::move(*s);
+  const LyapunovSolution& p = r.solution;
+  r.min_eig_P = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(p.P, Eigen::EigenvaluesOnly)
+                    .eigenvalues()
+                    .minCoeff();
+  const int n = static_cast<int>(A.rows());
+  const double pnorm = p.P.norm();
+  // R is formed in long double from the double P̂: its own error is at most ~2n u_ld per term.
+  const double r_rounding = 2.0 * n * std::numeric_limits<long double>::epsilon() *
+                            (2.0 * A.norm() * pnorm + Q.norm());
+  r.forward_error_bound_rigorous = p.condition_method == "kronecker-svd";
+  const double scale = r.forward_error_bound_rigorous ? 1.0 : static_cast<double>(n);
+  r.forward_error_bound = pnorm > 0.0 && p.sep > 0.0
+                              ? scale * (p.residual + r_rounding) / (p.sep * pnorm)
+                              : (pnorm > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+  r.residual_tolerance = options.residual_tolerance;
+  r.residual_ok = p.relative_residual <= options.residual_tolerance;
+  if (!r.hurwitz)
+    r.reason = fmt::format("A is not Hurwitz: max Re λ(A) = {:.6g} >= 0 (P solves the equation "
+                           "but is no Lyapunov certificate)",
+                           r.spectral_abscissa);
+  else if (!r.residual_ok)
+    r.reason = fmt::format("relative residual {:.3g} exceeds the tolerance {:.3g}",
+                           p.relative_residual, options.residual_tolerance);
+  return r;
+}
+
+std::string LyapResult::FullReport() const {
+  const LyapunovSolution& s = solution;
+  const Eigen::IOFormat fmt(Eigen::FullPrecision, 0, "  ", "\n", "  [", "]");
+  std::ostringstream os;
+  os << fmt::format("Aᵀ P + P A = −Q, n = {} (MATLAB: P = lyap(A', Q))\n", s.P.rows());
+  os << fmt::format("A Hurwitz: {} (max Re λ(A) = {:.6g})\n", hurwitz ? "yes" : "NO",
+                    spectral_abscissa);
+  os << "\nP =\n" << s.P.format(fmt) << "\n\n";
+  os << fmt::format("λ_min(P) = {:.6g} ({})\n", min_eig_P,
+                    min_eig_P > 0.0 ? "P positive definite" : "P not positive definite");
+  os << fmt::format("residual ‖AᵀP + PA + Q‖_F = {:.3g}, relative {:.3g} (tolerance {:.3g}: {})\n",
+                    s.residual, s.relative_residual, residual_tolerance,
+                    residual_ok ? "pass" : "FAIL");
+  os << fmt::format("condition estimate {:.3g} ({}), sep(Aᵀ, −A) = {:.3g}, symmetry error {:.3g}\n",
+                    s.condition, s.condition_method, s.sep, s.symmetry_error);
+  os << fmt::format("forward error ‖P̂ − P‖_F / ‖P̂‖_F <= {:.3g} ({})\n", forward_error_bound,
+                    forward_error_bound_rigorous ? "bound, exact sep" : "estimate");
+  os << (passed() ? "result: P solves the equation; A is Hurwitz\n"
+                  : "result: FAILED: " + reason + "\n");
+  return os.str();
 }
 
 Expected<Eigen::MatrixXd> solve_lyapunov_kronecker(const Eigen::MatrixXd& A,

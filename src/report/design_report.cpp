@@ -149,6 +149,38 @@ nlohmann::json design_result_json(const DesignResult& r) {
                       {"warning_only", c.warning_only}});
   j["checks"] = checks;
   j["warnings"] = r.warnings;
+  j["notes"] = r.notes;
+  return j;
+}
+
+nlohmann::json lyap_result_json(const LyapResult& r, const Eigen::MatrixXd& A,
+                                const Eigen::MatrixXd& Q) {
+  const LyapunovSolution& s = r.solution;
+  nlohmann::json eig = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < r.eigenvalues.size(); ++i)
+    eig.push_back({json_number(r.eigenvalues(i).real()), json_number(r.eigenvalues(i).imag())});
+  nlohmann::json j;
+  j["equation"] = "A' P + P A = -Q (MATLAB: P = lyap(A', Q))";
+  j["n"] = A.rows();
+  j["A"] = rows(A);
+  j["Q"] = rows(Q);
+  j["P"] = rows(s.P);
+  j["eigenvalues_A"] = eig;
+  j["spectral_abscissa"] = json_number(r.spectral_abscissa);
+  j["hurwitz"] = r.hurwitz;
+  j["min_eig_P"] = json_number(r.min_eig_P);
+  j["residual"] = json_number(s.residual);
+  j["relative_residual"] = json_number(s.relative_residual);
+  j["residual_tolerance"] = json_number(r.residual_tolerance);
+  j["residual_ok"] = r.residual_ok;
+  j["symmetry_error"] = json_number(s.symmetry_error);
+  j["sep"] = json_number(s.sep);
+  j["condition"] = json_number(s.condition);
+  j["condition_method"] = s.condition_method;
+  j["forward_error_bound"] = json_number(r.forward_error_bound);
+  j["forward_error_bound_rigorous"] = r.forward_error_bound_rigorous;
+  j["passed"] = r.passed();
+  j["reason"] = r.reason;
   return j;
 }
 
@@ -233,7 +265,8 @@ std::vector<ReportFile> design_report_files(const DesignResult& r, const std::st
   }
   md += markdown_table({"#", "check", "statement", "value", "bound", "verdict"}, cr) + "\n";
   for (const auto& w : r.warnings) md += "- Warning: " + w + "\n";
-  if (!r.warnings.empty()) md += "\n";
+  for (const auto& n : r.notes) md += "- Note: " + n + "\n";
+  if (!r.warnings.empty() || !r.notes.empty()) md += "\n";
 
   if (r.closed_form) {
     const ClosedFormComparison& cf = *r.closed_form;

@@ -193,3 +193,78 @@ TEST_CASE("Lyapunov refusals", "[lyapunov]") {
     CHECK_THAT(s.message(), Catch::Contains("refinement_steps: value 9"));
   }
 }
+
+TEST_CASE("lyap: MATLAB's documented example lyap(A', Q) and its transpose convention",
+          "[design][lyap]") {
+  // MATLAB: X = lyap([1 2; -3 -4], [3 1; 1 1]) = [37/6 -23/6; -23/6 3] solves AX + XAᵀ + Q = 0
+  // (checked by hand: 2a + 4b + 3 = 0, −3a − 3b + 2c + 1 = 0, −6b − 8c + 1 = 0). Aᵀ P + P A = −Q
+  // with A = [1 2; -3 -4]ᵀ is the same equation.
+  Eigen::MatrixXd Am(2, 2), Q(2, 2), X(2, 2);
+  Am << 1, 2, -3, -4;
+  Q << 3, 1, 1, 1;
+  X << 37.0 / 6.0, -23.0 / 6.0, -23.0 / 6.0, 3.0;
+  auto r = ermcsi::lyap(Am.transpose(), Q);
+  REQUIRE(r);
+  CHECK(rel(r->solution.P, X) < 1e-15);
+  CHECK(r->hurwitz);
+  CHECK(r->spectral_abscissa == Approx(-1.0));  // λ = −1, −2
+  CHECK(r->passed());
+  CHECK(r->reason.empty());
+  CHECK(r->min_eig_P > 0.0);
+  CHECK(r->forward_error_bound_rigorous);
+  // A well-conditioned problem: the bound is a few ulps (the X above is itself rounded, so the
+  // bound is checked against an exact solution in the next test).
+  CHECK(r->forward_error_bound > 0.0);
+  CHECK(r->forward_error_bound < 1e-14);
+}
+
+TEST_CASE("lyap: the forward-error bound covers the error of an ill-conditioned problem",
+          "[design][lyap]") {
+  // A = [[-h, 1], [0, -h]] with h = 2^-12: a Jordan-like block, sep(Aᵀ, −A) ~ h², condition
+  // ~1e7. P is chosen with small integer entries and Q = −(AᵀP + PA) is exact in binary (h is a
+  // power of two), so the true solution is known exactly.
+  const double h = std::ldexp(1.0, -12);
+  Eigen::MatrixXd A(2, 2), P(2, 2);
+  A << -h, 1, 0, -h;
+  P << 3, -1, -1, 2;
+  const Eigen::MatrixXd Q = -(A.transpose() * P + P * A);
+  auto r = ermcsi::lyap(A, Q);
+  REQUIRE(r);
+  const double err = (r->solution.P - P).norm() / r->solution.P.norm();
+  CHECK(r->solution.condition > 1e6);
+  CHECK(err <= r->forward_error_bound);
+  // Not vacuous: within a few orders of magnitude of κ·ε.
+  CHECK(r->forward_error_bound < 1e3 * r->solution.condition * 2.2e-16);
+  // The 1-norm estimate path (kronecker_max_order 0) gives an estimate, also covering it here.
+  ermcsi::LyapOptions est;
+  est.solver.kronecker_max_order = 0;
+  auto e = ermcsi::lyap(A, Q, est);
+  REQUIRE(e);
+  CHECK_FALSE(e->forward_error_bound_rigorous);
+  CHECK(err <= e->forward_error_bound);
+}
+
+TEST_CASE("lyap: a non-Hurwitz A is a verdict, a singular one an error", "[design][lyap]") {
+  Eigen::MatrixXd A(2, 2), Q = Eigen::MatrixXd::Identity(2, 2);
+  A << 1, 0, 0, -2;  // λ_i + λ_j = 2, −1, −4: uniquely solvable
+  auto r = ermcsi::lyap(A, Q);
+  REQUIRE(r);
+  CHECK_FALSE(r->hurwitz);
+  CHECK_FALSE(r->passed());
+  CHECK_THAT(r->reason, Catch::Contains("not Hurwitz"));
+  CHECK(r->solution.P(0, 0) == Approx(-0.5));  // 2p = −1
+  CHECK(r->solution.P(1, 1) == Approx(0.25));  // −4p = −1
+  CHECK(r->min_eig_P < 0.0);
+  A << 1, 0, 0, -1;  // λ_1 + λ_2 = 0
+  auto s = ermcsi::lyap(A, Q);
+  REQUIRE_FALSE(s);
+  CHECK(s.error().code == ermcsi::ErrorCode::kNumericalFailure);
+  Eigen::MatrixXd asym(2, 2);
+  asym << 1, 2, 0, 1;
+  auto bad = ermcsi::lyap(-Eigen::MatrixXd::Identity(2, 2), asym);
+  REQUIRE_FALSE(bad);
+  CHECK(bad.error().code == ermcsi::ErrorCode::kInvalidInput);
+  ermcsi::LyapOptions o;
+  o.residual_tolerance = 0.0;
+  CHECK_FALSE(ermcsi::lyap(-Eigen::MatrixXd::Identity(2, 2), Q, o));
+}

@@ -32,6 +32,11 @@ Expected<std::vector<double>> parse_coefficient_list(std::string_view text,
 /// input with no rows is an error.
 Expected<Eigen::MatrixXd> parse_matrix_text(std::string_view text, const std::string& source);
 
+/// A matrix given on the command line: text starting with '[' is the matrix itself in MATLAB
+/// brackets ("[0 1; -4 -4]", parse_matrix_text with source `field`); anything else is a file path
+/// (read_matrix_file). Errors name `field` ("--A: ...").
+Expected<Eigen::MatrixXd> read_matrix_argument(const std::string& text, const std::string& field);
+
 /// Reads and parses a matrix file (see parse_matrix_text).
 Expected<Eigen::MatrixXd> read_matrix_file(const std::string& path);
 

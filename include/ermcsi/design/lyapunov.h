@@ -51,6 +51,47 @@ struct LyapunovSolution {
 Expected<LyapunovSolution> solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
                                           const LyapunovOptions& options = {});
 
+/// Options of lyap.
+struct LyapOptions {
+  LyapunovOptions solver;
+  /// Pass threshold of the relative residual ‖AᵀP + PA + Q‖_F / (2‖A‖_F‖P‖_F + ‖Q‖_F),
+  /// (0, 1e-3]; the solver reaches ~1e-16 on any problem it accepts.
+  double residual_tolerance = 1e-12;
+
+  Status Validate() const;
+};
+
+/// A plain Lyapunov solve with its accuracy evidence and the Hurwitz verdict.
+struct LyapResult {
+  LyapunovSolution solution;         ///< P, residuals, sep, condition (see LyapunovSolution)
+  Eigen::VectorXcd eigenvalues;      ///< λ(A)
+  double spectral_abscissa = 0.0;    ///< max Re λ(A)
+  bool hurwitz = false;              ///< spectral_abscissa < 0
+  double min_eig_P = 0.0;            ///< λ_min(P); > 0 for Hurwitz A and Q ≻ 0
+  /// Bound on ‖P̂ − P‖_F / ‖P̂‖_F: the error E = P̂ − P solves AᵀE + EA = R (R the residual), so
+  /// ‖E‖_F <= ‖R‖_F / sep (Higham, Accuracy and Stability, §16.2). Rigorous when sep is exact
+  /// (Kronecker SVD, n <= LyapunovOptions::kronecker_max_order; up to sep's own error ε‖Ω‖);
+  /// with the 1-norm estimate of ‖Ω⁻¹‖ it is multiplied by n (‖·‖₂ <= n‖·‖₁ on n² vectors) and
+  /// is an estimate. Includes the rounding of R itself (formed in long double).
+  double forward_error_bound = 0.0;
+  bool forward_error_bound_rigorous = false;
+  double residual_tolerance = 0.0;
+  bool residual_ok = false;  ///< relative_residual <= residual_tolerance
+  bool passed() const { return hurwitz && residual_ok; }
+  /// Why not passed ("A is not Hurwitz: max Re λ = 0.5 >= 0", ...); empty when passed.
+  std::string reason;
+  std::string FullReport() const;
+};
+
+/// Solves Aᵀ P + P A = −Q for P, as MATLAB's lyap(A', Q) (MATLAB's lyap(A, Q) solves
+/// A X + X Aᵀ + Q = 0) and python-control's lyap(A.T, Q). A: n x n, finite; Q: n x n symmetric.
+/// A that is not Hurwitz is not an error: the result says so (hurwitz = false, reason) and holds
+/// the P of the equation when it is uniquely solvable (λ_i + λ_j ≠ 0). Errors: kInvalidInput as
+/// solve_lyapunov (sizes, non-finite, asymmetric Q, options); kNumericalFailure when the equation
+/// is singular to working precision.
+Expected<LyapResult> lyap(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
+                          const LyapOptions& options = {});
+
 /// A second, independent method for tests and small problems: the n² x n² Kronecker system
 /// (I⊗Aᵀ + Aᵀ⊗I) vec(P) = −vec(Q) solved by full-pivot LU in long double. O(n⁶); n <= 30.
 Expected<Eigen::MatrixXd> solve_lyapunov_kronecker(const Eigen::MatrixXd& A,

@@ -17,6 +17,14 @@ namespace ermcsi {
 /// Non-finite numbers become null.
 nlohmann::json design_result_json(const DesignResult& result);
 
+/// The JSON object of `ermcsi-design lyap --json`: {"equation", "n", "A", "Q", "P" (arrays of
+/// rows), "eigenvalues_A" ([re, im] pairs), "spectral_abscissa", "hurwitz", "min_eig_P",
+/// "residual", "relative_residual", "residual_tolerance", "residual_ok", "symmetry_error",
+/// "sep", "condition", "condition_method", "forward_error_bound",
+/// "forward_error_bound_rigorous", "passed", "reason"}. Non-finite numbers as json_number.
+nlohmann::json lyap_result_json(const LyapResult& result, const Eigen::MatrixXd& A,
+                                const Eigen::MatrixXd& Q);
+
 /// The sliding-surface reading of y_E = C_E x_PE (eq. 13 with eq. 20) for joint i, e.g.
 /// "y_E1 = 0.075 x_PE1 + 0.005625 x_PE1'" (derivatives as primes; zero terms dropped).
 std::string sliding_surface(const DesignResult& result, int joint, int digits = 6);
