@@ -5,7 +5,9 @@
 #include <filesystem>
 
 #include "ermcsi/config/toml_reader.h"
+#include "ermcsi/core/limits.h"
 #include "ermcsi/core/parse.h"
+#include "ermcsi/core/suggest.h"
 
 namespace ermcsi {
 namespace {
@@ -34,6 +36,63 @@ Expected<Eigen::MatrixXd> read_matrix(const DesignOverrides& layer, const std::s
 double pick(const std::vector<double>& v, std::size_t k) { return v.size() == 1 ? v[0] : v[k]; }
 
 }  // namespace
+
+bool DesignOverrides::sets(const std::string& key) const {
+  if (key == "dof") return dof.has_value();
+  if (key == "order") return order.has_value();
+  if (key == "settling_time") return settling_time.has_value();
+  if (key == "wn") return wn.has_value();
+  if (key == "zeta") return zeta.has_value();
+  if (key == "coeffs") return coeffs.has_value();
+  if (key == "d") return d.has_value();
+  if (key == "joint") return joints.has_value();
+  if (key == "abar") return abar_path.has_value();
+  if (key == "q") return q.has_value();
+  if (key == "condition_warning") return condition_warning.has_value();
+  if (key == "residual_tolerance") return residual_tolerance.has_value();
+  return false;
+}
+
+Error locate_design_error(const Error& error, const std::vector<const DesignOverrides*>& layers) {
+  const std::string& msg = error.message;
+  const std::size_t end = msg.find_first_of(":[. ");
+  if (end == std::string::npos) return error;
+  const std::string key = msg.substr(0, end);
+  for (auto it = layers.rbegin(); it != layers.rend(); ++it)
+    if ((*it)->sets(key)) return (*it)->locate ? (*it)->locate(error) : error;
+  return error;
+}
+
+std::vector<std::string> q_words() { return {"paper", "identity"}; }
+
+Status resolve_design_defaults(const std::vector<const DesignOverrides*>& layers,
+                               DesignOptions* options, std::vector<std::string>* notes) {
+  const DesignOverrides* order_layer = nullptr;
+  bool model_given = false, q_given = false;
+  for (const DesignOverrides* l : layers) {
+    if (l->order) order_layer = l;
+    model_given = model_given || l->settling_time || l->wn || l->coeffs || l->joints ||
+                  l->abar_path;
+    q_given = q_given || l->q.has_value();
+  }
+  ReferenceModelOptions& model = options->model;
+  if (model.order < 1 || model.order > limits::kMaxModelOrder) return Status::Ok();  // Validate
+  if (model.order != 2 && !model_given && !model.abar && order_layer)
+    return invalid_input(fmt::format(
+        "{}: n = {} needs a model of that order: give {} (the characteristic polynomial in "
+        "descending powers, e.g. \"[1 6 11 6]\" for poles -1, -2, -3) or {} (settling time, "
+        "ω_n and ζ define only second-order models)",
+        field(*order_layer, "order"), model.order, field(*order_layer, "coeffs"),
+        field(*order_layer, "abar")));
+  if (!q_given && options->q == QChoice::kPaper && (model.order != 2 || model.abar)) {
+    options->q = QChoice::kIdentity;
+    notes->push_back(fmt::format(
+        "Q = I, the default for {}: the paper's Q = 2 diag(ω_n, (2d − 1)/ω_n) needs second-order "
+        "joint blocks (choose another with q / --q)",
+        model.abar ? "a full Ā" : fmt::format("order n = {}", model.order)));
+  }
+  return Status::Ok();
+}
 
 Status apply_design_overrides(const DesignOverrides& layer, DesignOptions* options) {
   ReferenceModelOptions& model = options->model;
@@ -150,6 +209,14 @@ Status apply_design_overrides(const DesignOverrides& layer, DesignOptions* optio
     } else if (*layer.q == "identity") {
       options->q = QChoice::kIdentity;
     } else {
+      // Not a word: a matrix file. A value that names no file is most likely a mistyped word.
+      std::error_code ec;
+      const std::string path = resolve(layer, *layer.q);
+      if (layer.q->find_first_of("/.") == std::string::npos &&
+          !std::filesystem::exists(path, ec))
+        return invalid_input(fmt::format(
+            "{}: '{}' is neither 'paper' nor 'identity' nor an existing matrix file{}",
+            field(layer, "q"), *layer.q, did_you_mean(*layer.q, q_words())));
       auto m = read_matrix(layer, "q", *layer.q);
       if (!m) return m.error();
       options->q = QChoice::kExplicit;
@@ -172,6 +239,11 @@ Expected<DesignOverrides> read_design_overrides(const std::string& path) {
   layer.base_dir = std::filesystem::path(path).parent_path().string();
   if (design) {
     const TableReader& t = *design;
+    // The reader points into the document's tree, which the copy of `doc` keeps alive.
+    layer.locate = [doc = *doc, reader = t](const Error& e) {
+      (void)doc;
+      return reader.locate(e);
+    };
     auto get_int = [&t](const char* key, std::optional<int>* out) -> Status {
       int v = 0;
       ERMCSI_RETURN_IF_ERROR(t.get_int(key, &v));
@@ -238,6 +310,8 @@ Expected<DesignOptions> load_design_config(const std::string& path) {
   if (!layer) return layer.error();
   DesignOptions options = DesignOptions::paper();
   ERMCSI_RETURN_IF_ERROR(apply_design_overrides(*layer, &options));
+  std::vector<std::string> notes;
+  ERMCSI_RETURN_IF_ERROR(resolve_design_defaults({&*layer}, &options, &notes));
   ERMCSI_RETURN_IF_ERROR(options.Validate());
   return options;
 }

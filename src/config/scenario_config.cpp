@@ -224,7 +224,19 @@ Status apply_simulation_toml(const std::string& text, const std::string& source,
   if (sc) ERMCSI_RETURN_IF_ERROR(read_scenario(*sc, source, r, &config->scenario));
   if (ctrl) ERMCSI_RETURN_IF_ERROR(read_controller(*ctrl, &config->controller));
   if (sim) ERMCSI_RETURN_IF_ERROR(read_simulator(*sim, &config->simulator));
-  return root.finish();
+  ERMCSI_RETURN_IF_ERROR(root.finish());
+  // Range checks of what the file set, located at the offending value (file:line:col and
+  // table.key); flags applied later are checked again by the caller.
+  if (sc) {
+    const Scenario& s = config->scenario;
+    const Status v = r ? s.ValidateExperiment(r->dof()) : s.Validate();
+    if (!v) return sc->locate(v.error());
+  }
+  if (ctrl)
+    if (const Status v = config->controller.filters.Validate(); !v) return ctrl->locate(v.error());
+  if (sim)
+    if (const Status v = config->simulator.Validate(); !v) return sim->locate(v.error());
+  return Status::Ok();
 }
 
 Status load_simulation_config(const std::string& path, SimulationConfig* config) {

@@ -148,6 +148,7 @@ std::string DesignResult::FullReport() const {
                       c.passed ? "pass" : (c.warning_only ? "WARNING" : "FAIL"));
   }
   for (const std::string& w : warnings) os << "warning: " << w << "\n";
+  for (const std::string& n : notes) os << "note: " << n << "\n";
   return os.str();
 }
 

@@ -145,3 +145,65 @@ TEST_CASE("config refusals name the key", "[config][design]") {
   refuse("syntax.toml", "[design\n", "syntax.toml");
   refuse("d.toml", "[design]\nd = 0.4\n", "d: value 0.4");
 }
+
+TEST_CASE("defaults follow the model: Q = I off n = 2, a bare order says what to give",
+          "[config][design]") {
+  DesignOptions o = DesignOptions::paper();
+  DesignOverrides flags;
+  flags.field_prefix = "--";
+  flags.coeffs = std::vector<double>{1, 6, 11, 6};
+  REQUIRE(apply_design_overrides(flags, &o).ok());
+  std::vector<std::string> notes;
+  REQUIRE(resolve_design_defaults({&flags}, &o, &notes).ok());
+  CHECK(o.q == QChoice::kIdentity);
+  REQUIRE(notes.size() == 1);
+  CHECK(notes[0].find("order n = 3") != std::string::npos);
+  CHECK(o.Validate().ok());
+  // An explicit q is kept (and then refused by Validate for n = 3).
+  DesignOptions p = DesignOptions::paper();
+  flags.q = "paper";
+  REQUIRE(apply_design_overrides(flags, &p).ok());
+  notes.clear();
+  REQUIRE(resolve_design_defaults({&flags}, &p, &notes).ok());
+  CHECK(p.q == QChoice::kPaper);
+  CHECK(notes.empty());
+  CHECK_FALSE(p.Validate().ok());
+  // The paper's n = 2 model keeps the paper's Q.
+  DesignOptions two = DesignOptions::paper();
+  DesignOverrides none;
+  notes.clear();
+  REQUIRE(resolve_design_defaults({&none}, &two, &notes).ok());
+  CHECK(two.q == QChoice::kPaper);
+  // order = 3 in a file with no model of that order: one message at the file's key.
+  auto file = read_design_overrides(write_temp("order3.toml", "[design]\norder = 3\n"));
+  REQUIRE(file.ok());
+  DesignOptions three = DesignOptions::paper();
+  REQUIRE(apply_design_overrides(*file, &three).ok());
+  const Status s = resolve_design_defaults({&*file}, &three, &notes);
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.message().rfind("design.order: n = 3 needs a model of that order", 0) == 0);
+}
+
+TEST_CASE("a mistyped q word is named with the allowed words", "[config][design]") {
+  DesignOptions o = DesignOptions::paper();
+  DesignOverrides flags;
+  flags.field_prefix = "--";
+  flags.q = "ident";
+  const Status s = apply_design_overrides(flags, &o);
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.message() ==
+        "--q: 'ident' is neither 'paper' nor 'identity' nor an existing matrix file (did you "
+        "mean 'identity'?)");
+}
+
+TEST_CASE("a range error of a file value is located at its line, one a flag set is not",
+          "[config][design]") {
+  auto file = read_design_overrides(write_temp("dof.toml", "[design]\ndof = 100\n"));
+  REQUIRE(file.ok());
+  DesignOverrides flags;
+  const Error e = invalid_input("dof: value 100 is outside the allowed range [1, 64]");
+  const Error located = locate_design_error(e, {&*file, &flags});
+  CHECK(located.message.find("dof.toml:2:7: design.dof: value 100") != std::string::npos);
+  flags.dof = 100;  // the flag set it last: not the file's fault
+  CHECK(locate_design_error(e, {&*file, &flags}).message == e.message);
+}

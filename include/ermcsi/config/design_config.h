@@ -21,6 +21,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,7 +42,18 @@ struct DesignOverrides {
   std::string base_dir;  ///< relative file paths are resolved against this ("" = cwd)
   /// How fields are named in messages: "design." for TOML, "--" for flags.
   std::string field_prefix;
+  /// TOML layers: locates a validation error of a value this file set ("dof: …" becomes
+  /// "file:line:col: design.dof: …", see TableReader::locate); unset for flags.
+  std::function<Error(const Error&)> locate;
+
+  /// Whether this layer sets the key ("dof", "order", "d", "q", "abar", "joint", …).
+  bool sets(const std::string& key) const;
 };
+
+/// `error` from validating options built from `layers` (file first, then flags), located in the
+/// file when the field it names was set there last: "cfg.toml:4:7: design.dof: value 100 is
+/// outside …". Otherwise unchanged.
+Error locate_design_error(const Error& error, const std::vector<const DesignOverrides*>& layers);
 
 /// Applies one layer. A model given in this layer (settling_time / wn / coeffs / joints / abar)
 /// replaces the model below; zeta alone adjusts the existing joints. Order is set to 2 by
@@ -49,10 +61,24 @@ struct DesignOverrides {
 /// field: conflicting keys, unreadable matrix files, list lengths that fit no joint count.
 Status apply_design_overrides(const DesignOverrides& layer, DesignOptions* options);
 
+/// The defaults that follow the model, once every layer (file, then flags) is applied:
+///   - an order n != 2 with no model of that order (no coeffs, joint tables or abar in any
+///     layer) is one error naming `order` and what to give instead;
+///   - q, when no layer set it, is "identity" for a model that is not second order per joint
+///     (n != 2, or a full Ā), where the paper's Q (which needs ω_n of n = 2 blocks) is undefined.
+/// Each default chosen is described in `notes` (for the output). Errors name the field with the
+/// prefix of the layer that set it.
+Status resolve_design_defaults(const std::vector<const DesignOverrides*>& layers,
+                               DesignOptions* options, std::vector<std::string>* notes);
+
+/// The words `q` accepts besides a matrix file ("paper", "identity"); a value that is neither
+/// and names no existing file is refused with them.
+std::vector<std::string> q_words();
+
 /// Reads the [design] table of a TOML document (strict: unknown keys are errors).
 Expected<DesignOverrides> read_design_overrides(const std::string& path);
 
-/// DesignOptions::paper() with the file applied on top; validated.
+/// DesignOptions::paper() with the file applied on top and resolve_design_defaults; validated.
 Expected<DesignOptions> load_design_config(const std::string& path);
 
 }  // namespace ermcsi

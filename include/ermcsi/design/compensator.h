@@ -88,6 +88,9 @@ struct DesignResult {
   std::optional<ClosedFormComparison> closed_form;  ///< n = 2 and Q = paper only
   std::vector<DesignCheck> checks;  ///< every check, numbered in order
   std::vector<std::string> warnings;
+  /// Defaults chosen for the caller ("Q = I: ..."), printed as "note:" lines; set by the caller
+  /// that chose them (the config layer), not by synthesize.
+  std::vector<std::string> notes;
 
   bool all_passed() const;  ///< every non-warning check passed
 
