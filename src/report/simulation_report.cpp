@@ -145,14 +145,27 @@ nlohmann::json simulation_json(const SimulationResult& r) {
   return j;
 }
 
+std::vector<TrajectoryColumn> simulation_columns(const SimulationResult& r) {
+  const Trajectory& tr = r.trajectory;
+  const int m = tr.theta.empty() ? 0 : static_cast<int>(tr.theta[0].size());
+  std::vector<TrajectoryColumn> columns{{"t", "s"}};
+  const std::pair<const char*, const char*> signals[] = {
+      {"r", "rad"},       {"theta_bar", "rad"}, {"theta", "rad"},
+      {"dtheta", "rad/s"}, {"u_cmd", "N m"},    {"u", "N m"}};
+  for (const auto& [name, unit] : signals)
+    for (int j = 0; j < m; ++j) columns.push_back({fmt::format("{}{}", name, j + 1), unit});
+  for (int i = 0; i < tr.kf_rows; ++i)
+    for (int j = 0; j < tr.kf_cols; ++j)
+      columns.push_back({fmt::format("KF_{}_{}", i + 1, j + 1), "gain"});
+  return columns;
+}
+
 std::string simulation_csv(const SimulationResult& r) {
   const Trajectory& tr = r.trajectory;
   const int m = tr.theta.empty() ? 0 : static_cast<int>(tr.theta[0].size());
-  std::string s = "t";
-  for (const char* name : {"r", "theta_bar", "theta", "dtheta", "u_cmd", "u"})
-    for (int j = 0; j < m; ++j) s += fmt::format(",{}{}", name, j + 1);
-  for (int i = 0; i < tr.kf_rows; ++i)
-    for (int j = 0; j < tr.kf_cols; ++j) s += fmt::format(",KF_{}_{}", i + 1, j + 1);
+  std::string s;
+  for (const TrajectoryColumn& c : simulation_columns(r))
+    s += fmt::format("{}{} [{}]", s.empty() ? "" : ",", c.name, c.unit);
   s += "\n";
   for (size_t k = 0; k < tr.t.size(); ++k) {
     s += fmt::format("{:.17g}", tr.t[k]);
@@ -163,6 +176,48 @@ std::string simulation_csv(const SimulationResult& r) {
     s += "\n";
   }
   return s;
+}
+
+nlohmann::json step_response_json(const std::vector<JointStepResponse>& joints,
+                                  const StepInfoOptions& options) {
+  const auto opt = [](const std::optional<double>& v) {
+    return v ? json_number(*v) : nlohmann::json(nullptr);
+  };
+  nlohmann::json j;
+  j["signal"] = "theta_i against the steps of r_i";
+  j["units"] = {{"time", "s"}, {"angle", "rad"}, {"overshoot", "%"}};
+  j["rise_limits"] = {options.rise_low, options.rise_high};
+  j["settling_band"] = options.settling_band;
+  j["joints"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const StepInfoSummary& s = joints[i].summary;
+    nlohmann::json joint;
+    joint["joint"] = i + 1;
+    joint["summary"] = {{"steps", s.steps},
+                        {"risen", s.risen},
+                        {"settled", s.settled},
+                        {"max_rise_time", opt(s.max_rise_time)},
+                        {"max_settling_time", opt(s.max_settling_time)},
+                        {"max_overshoot_percent", json_number(s.max_overshoot_percent)},
+                        {"max_undershoot_percent", json_number(s.max_undershoot_percent)},
+                        {"max_abs_steady_state_error", json_number(s.max_abs_steady_state_error)}};
+    joint["steps"] = nlohmann::json::array();
+    for (const StepInfo& st : joints[i].steps)
+      joint["steps"].push_back({{"start_time", json_number(st.step.start_time)},
+                                {"end_time", json_number(st.step.end_time)},
+                                {"initial", json_number(st.step.initial)},
+                                {"final", json_number(st.step.final)},
+                                {"status", to_string(st.status)},
+                                {"rise_time", opt(st.rise_time)},
+                                {"settling_time", opt(st.settling_time)},
+                                {"overshoot_percent", json_number(st.overshoot_percent)},
+                                {"undershoot_percent", json_number(st.undershoot_percent)},
+                                {"peak", json_number(st.peak)},
+                                {"peak_time", json_number(st.peak_time)},
+                                {"steady_state_error", json_number(st.steady_state_error)}});
+    j["joints"].push_back(std::move(joint));
+  }
+  return j;
 }
 
 std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const Scenario& sc,

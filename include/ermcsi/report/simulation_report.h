@@ -9,6 +9,7 @@
 
 #include "ermcsi/report/markdown.h"
 #include "ermcsi/sim/simulator.h"
+#include "ermcsi/sim/step_info.h"
 #include "ermcsi/studies/paper_reproduction.h"
 
 namespace ermcsi {
@@ -20,9 +21,30 @@ namespace ermcsi {
 /// convergence_error (only when checked)}}. Per-joint values are arrays; non-finite → null.
 nlohmann::json simulation_json(const SimulationResult& result);
 
-/// The trajectory as CSV: header t, r1.., theta_bar1.., theta1.., dtheta1.., u_cmd1.., u1..,
-/// KF_1_1, KF_1_2, … (row-major); 17 significant digits. Empty trajectory → header only.
+/// One column of the recorded trajectory: its name and unit.
+struct TrajectoryColumn {
+  std::string name;  ///< "t", "r1", "theta_bar1", "theta1", "dtheta1", "u_cmd1", "u1", "KF_1_1"
+  std::string unit;  ///< "s", "rad", "rad/s", "N m"; "gain" for the K_F entries (their unit is
+                     ///< N m per unit of the signal they multiply, which depends on the controller)
+};
+
+/// The columns of simulation_csv, in order: t, r1.., theta_bar1.., theta1.., dtheta1.., u_cmd1..,
+/// u1.., KF_1_1, KF_1_2, … (row-major).
+std::vector<TrajectoryColumn> simulation_columns(const SimulationResult& result);
+
+/// The trajectory as CSV: one header line naming every column with its unit in brackets,
+/// "t [s],r1 [rad],...,theta1 [rad],...,dtheta1 [rad/s],...,u1 [N m],...,KF_1_1 [gain]", then one
+/// row per sample, 17 significant digits. Empty trajectory → header only.
 std::string simulation_csv(const SimulationResult& result);
+
+/// The "step_response" object of `simulate --json`: {"signal", "units", "rise_limits",
+/// "settling_band", "joints": [{"joint", "summary": {steps, risen, settled, max_rise_time,
+/// max_settling_time, max_overshoot_percent, max_undershoot_percent,
+/// max_abs_steady_state_error}, "steps": [{start_time, end_time, initial, final, status,
+/// rise_time, settling_time, overshoot_percent, undershoot_percent, peak, peak_time,
+/// steady_state_error}]}]}; undefined times are null (see step_info.h).
+nlohmann::json step_response_json(const std::vector<JointStepResponse>& joints,
+                                  const StepInfoOptions& options);
 
 /// The Markdown report of one run and its figures (beside it, "<stem>-joints.svg",
 /// "<stem>-torques.svg", "<stem>-kf.svg"). `command` is the regeneration command line.
