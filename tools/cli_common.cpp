@@ -6,12 +6,17 @@
 #include <sundials/sundials_version.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
+#include <charconv>
 #include <clocale>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <limits>
 
+#include "ermcsi/core/suggest.h"
 #include "ermcsi/version.h"
 
 namespace ermcsi::cli {
@@ -75,6 +80,82 @@ std::string version_text(const std::string& tool) {
       ERMCSI_NLOHMANN_JSON_VERSION, CLI11_VERSION);
 }
 
+CLI::Validator unsigned_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        // Decimal digits only: strtoull (CLI11's conversion) would wrap "-1" to 2^64 − 1, clamp
+        // overflow and read "010" as octal.
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+            ec != std::errc() || ptr != end)
+          return fmt::format("'{}' is not a whole number in [0, {}]", text,
+                             std::numeric_limits<std::uint64_t>::max());
+        return std::string();
+      },
+      "UINT");
+}
+
+Status reject_flags(const CLI::App& sub, std::initializer_list<const char*> flags,
+                    const std::string& reason) {
+  for (const char* flag : flags)
+    if (sub.count(flag) > 0) return invalid_input(fmt::format("{}: {}", flag, reason));
+  return Status::Ok();
+}
+
+namespace {
+
+std::vector<std::string> option_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : app.get_options()) {
+    for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+    for (const std::string& s : o->get_snames()) names.push_back("-" + s);
+  }
+  return names;
+}
+
+// "unknown subcommand 'x' (allowed: a, b)" when argv[1] names no subcommand; "" otherwise.
+std::string unknown_subcommand(const CLI::App& app, int argc, char** argv) {
+  const auto subcommands = app.get_subcommands([](const CLI::App*) { return true; });
+  if (subcommands.empty() || argc < 2 || argv[1][0] == '-') return "";
+  std::vector<std::string> names;
+  for (const CLI::App* sub : subcommands) {
+    if (sub->check_name(argv[1])) return "";
+    names.push_back(sub->get_name());
+  }
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return fmt::format("unknown subcommand '{}'{} (allowed: {})", argv[1],
+                     did_you_mean(argv[1], names), list);
+}
+
+// For CLI11's "arguments were not expected": the first argument that looks like a flag but is
+// none of the chosen subcommand's (or the tool's), with the closest flag name; "" if none.
+std::string unknown_flag(const CLI::App& app, int argc, char** argv) {
+  const CLI::App* sub = nullptr;
+  if (argc > 1)
+    for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; }))
+      if (s->check_name(argv[1])) sub = s;
+  std::vector<std::string> names = option_names(app);
+  if (sub) {
+    const std::vector<std::string> more = option_names(*sub);
+    names.insert(names.end(), more.begin(), more.end());
+  }
+  for (int i = sub ? 2 : 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.size() < 2 || arg[0] != '-' || (arg[1] >= '0' && arg[1] <= '9') || arg[1] == '.')
+      continue;  // a value, or a negative number
+    const std::string name = arg.substr(0, arg.find('='));
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    return fmt::format("unknown flag '{}'{}{}", name, sub ? " for " + sub->get_name() : "",
+                       did_you_mean(name, names));
+  }
+  return "";
+}
+
+}  // namespace
+
 int run_main(const std::string& tool, CLI::App& app, int argc, char** argv,
              const std::function<int()>& body) {
   std::setlocale(LC_ALL, "C");  // numbers are parsed and printed with '.' everywhere
@@ -82,19 +163,9 @@ int run_main(const std::string& tool, CLI::App& app, int argc, char** argv,
                        "Print the version, the git commit and the library versions, then exit");
   try {
     // CLI11 reports a mistyped subcommand only as "a subcommand is required"; name it instead.
-    const auto subcommands = app.get_subcommands([](CLI::App*) { return true; });
-    if (!subcommands.empty() && argc > 1 && argv[1][0] != '-') {
-      std::string names;
-      bool known = false;
-      for (const CLI::App* sub : subcommands) {
-        known = known || sub->check_name(argv[1]);
-        names += (names.empty() ? "" : ", ") + sub->get_name();
-      }
-      if (!known) {
-        std::fprintf(stderr, "%s: error: unknown subcommand '%s' (allowed: %s)\n", tool.c_str(),
-                     argv[1], names.c_str());
-        return kExitBadInput;
-      }
+    if (const std::string why = unknown_subcommand(app, argc, argv); !why.empty()) {
+      std::fprintf(stderr, "%s: error: %s\n", tool.c_str(), why.c_str());
+      return kExitBadInput;
     }
     try {
       app.parse(argc, argv);
@@ -106,6 +177,8 @@ int run_main(const std::string& tool, CLI::App& app, int argc, char** argv,
       return app.exit(e);
     } catch (const CLI::ParseError& e) {
       std::string what = e.what();
+      if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr)
+        if (const std::string flag = unknown_flag(app, argc, argv); !flag.empty()) what = flag;
       for (char& c : what)
         if (c == '\n') c = ' ';
       std::fprintf(stderr, "%s: error: %s (see %s --help)\n", tool.c_str(), what.c_str(),

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <initializer_list>
 #include <string>
 
 #include "ermcsi/core/status.h"
@@ -34,10 +35,20 @@ std::string command_line(int argc, char** argv);
 ///   Eigen 3.4.0, SUNDIALS 6.4.1, Ceres 2.1.0, NLopt 2.7.1, fmt 9.1.0, ...
 std::string version_text(const std::string& tool);
 
+/// A CLI11 check for unsigned options (seeds): decimal digits only, at most 2^64 − 1. CLI11's own
+/// conversion would turn "-1" into 2^64 − 1, clamp overflow and read "010" as octal.
+CLI::Validator unsigned_integer();
+
+/// An error "<flag>: <reason>" for the first of `flags` given on `sub`; Ok when none is. For flags
+/// that do not apply to the chosen controller or mode: they are refused, never ignored.
+Status reject_flags(const CLI::App& sub, std::initializer_list<const char*> flags,
+                    const std::string& reason);
+
 /// Runs `body` (which sets up and parses `app` and does the work), mapping CLI11 parse errors
 /// to exit 2 and any escaping exception to a one-line message (exit 2 for std::invalid_argument
 /// style input problems, 1 otherwise). Never lets an exception terminate the process. Adds
-/// `--version` (version_text, exit 0) to `app`.
+/// `--version` (version_text, exit 0) to `app`. A mistyped subcommand or flag is named with the
+/// closest known one ("unknown flag '--kpp' for simulate (did you mean '--kp'?)"), exit 2.
 int run_main(const std::string& tool, CLI::App& app, int argc, char** argv,
              const std::function<int()>& body);
 

@@ -1,5 +1,6 @@
 // ermcsi-design synthesize: the reference model, the Lyapunov solve (eq. 14) and the
 // compensator C_E (eqs. 15, 20), with every check. Defaults reproduce the paper (section IV).
+// ermcsi-design lyap: a plain Lyapunov solve Aᵀ P + P A = −Q (MATLAB's lyap(A', Q)).
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "ermcsi/core/file_io.h"
 #include "ermcsi/core/parse.h"
 #include "ermcsi/design/compensator.h"
+#include "ermcsi/design/lyapunov.h"
 #include "ermcsi/report/design_report.h"
 
 namespace {
@@ -78,9 +80,11 @@ int synthesize_command(const CLI::App& app, const Flags& f, const std::string& c
     }
   DesignOptions options = DesignOptions::paper();
   bool d_given = app.count("--d") > 0;
+  std::optional<DesignOverrides> file;
   if (!f.config.empty()) {
-    auto file = read_design_overrides(f.config);
-    if (!file) return cli::report_error(kTool, file.error());
+    auto read = read_design_overrides(f.config);
+    if (!read) return cli::report_error(kTool, read.error());
+    file = std::move(*read);
     d_given = d_given || file->d.has_value();
     const Status s = apply_design_overrides(*file, &options);
     if (!s) return cli::report_error(kTool, s.error());
@@ -89,13 +93,19 @@ int synthesize_command(const CLI::App& app, const Flags& f, const std::string& c
   if (!flags) return cli::report_error(kTool, flags.error());
   const Status s = apply_design_overrides(*flags, &options);
   if (!s) return cli::report_error(kTool, s.error());
+  std::vector<const DesignOverrides*> layers{&*flags};
+  if (file) layers.insert(layers.begin(), &*file);
+  std::vector<std::string> notes;
+  if (const Status d = resolve_design_defaults(layers, &options, &notes); !d)
+    return cli::report_error(kTool, d.error());
   if (d_given && options.q != QChoice::kPaper)
     return cli::report_error(
         kTool, invalid_input(fmt::format("--d: d is only used with --q paper (Q is '{}' here)",
                                          to_string(options.q))));
 
   auto result = synthesize(options);
-  if (!result) return cli::report_error(kTool, result.error());
+  if (!result) return cli::report_error(kTool, locate_design_error(result.error(), layers));
+  result->notes = notes;
 
   // The report first: if it cannot be written, the run is an error and prints no result.
   if (!f.report.empty()) {
@@ -118,12 +128,58 @@ int synthesize_command(const CLI::App& app, const Flags& f, const std::string& c
   return cli::kExitOk;
 }
 
+struct LyapFlags {
+  std::string a, q;
+  double residual_tolerance = 1e-12;
+  bool json = false;
+};
+
+// Exit 0: A Hurwitz and the residual within tolerance; 1: A not Hurwitz, the residual too large,
+// or the equation singular (λ_i + λ_j ≈ 0); 2: bad input (unreadable or malformed matrix, sizes,
+// non-finite entries, Q not symmetric).
+int lyap_command(const CLI::App& sub, const LyapFlags& f) {
+  auto A = read_matrix_argument(f.a, "--A");
+  if (!A) return cli::report_error(kTool, A.error());
+  auto Q = read_matrix_argument(f.q, "--Q");
+  if (!Q) return cli::report_error(kTool, Q.error());
+  LyapOptions options;
+  if (sub.count("--residual-tolerance")) options.residual_tolerance = f.residual_tolerance;
+  auto r = lyap(*A, *Q, options);
+  if (!r) return cli::report_error(kTool, r.error());
+  if (f.json)
+    std::cout << lyap_result_json(*r, *A, *Q).dump(2) << "\n";
+  else
+    std::cout << r->FullReport();
+  if (!r->passed()) {
+    std::fprintf(stderr, "%s: verification failed: %s\n", kTool, r->reason.c_str());
+    return cli::kExitVerificationFailed;
+  }
+  return cli::kExitOk;
+}
+
+CLI::App* add_lyap(CLI::App& app, LyapFlags& f) {
+  CLI::App* sub = app.add_subcommand(
+      "lyap",
+      "Solve Aᵀ P + P A = −Q for P (Bartels–Stewart): MATLAB's P = lyap(A', Q), python-control's "
+      "lyap(A.T, Q). Prints P, the residual, a condition estimate and a forward-error bound. "
+      "Exit 0: A Hurwitz and residual within tolerance; 1: A not Hurwitz, residual too large, or "
+      "λ_i + λ_j ≈ 0 (singular); 2: bad input (incl. Q not symmetric).");
+  sub->add_option("--A", f.a, "n x n matrix: a file, or MATLAB brackets \"[0 1; -4 -4]\"")
+      ->required();
+  sub->add_option("--Q", f.q, "n x n symmetric matrix: a file, or \"[1 0; 0 1]\"")->required();
+  sub->add_option("--residual-tolerance", f.residual_tolerance,
+                  "pass threshold of the relative residual, (0, 1e-3] (default 1e-12)");
+  sub->add_flag("--json", f.json, "print one JSON object on stdout instead of the text summary");
+  return sub;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"ermcsi-design: synthesize the output error compensator C_E of the generalized "
                "Er-MCSI controller (Lyapunov equation, eqs. 14, 15, 20) and prove {Ā, B_E, C_E} "
-               "SPR. Exit 0: SPR and every check passed; 1: a check failed; 2: bad input."};
+               "SPR (synthesize), or solve a plain Lyapunov equation (lyap). Exit 0: SPR / "
+               "Hurwitz and every check passed; 1: a check failed; 2: bad input."};
   app.require_subcommand(1);
   CLI::App* syn = app.add_subcommand(
       "synthesize", "Build the reference model, solve Āᵀ P + P Ā = −Q and form C_E = B_Eᵀ P. "
@@ -143,7 +199,9 @@ int main(int argc, char** argv) {
                   "included, as MATLAB writes it (\"1,2,100\" is s² + 2s + 100); n = entries − 1; "
                   "a leading coefficient other than 1 is refused");
   syn->add_option("--abar", f.abar, "matrix file with a full Hurwitz mn x mn Ā (coupled model)");
-  syn->add_option("--q", f.q, "paper (n = 2) | identity | FILE (symmetric positive definite)");
+  syn->add_option("--q", f.q,
+                  "paper | identity | FILE (symmetric positive definite); default paper for "
+                  "n = 2 joint blocks, identity for other orders and for --abar");
   syn->add_option("--robot", f.robot,
                   "URDF file of the arm: m = its number of actuated joints (base to tip)");
   syn->add_option("--base", f.base, "--robot: first link of the chain (default: the root)");
@@ -153,7 +211,11 @@ int main(int argc, char** argv) {
                   "warn when the condition estimate exceeds this (default 1e8)");
   syn->add_flag("--json", f.json, "print one JSON object on stdout instead of the text summary");
   syn->add_option("--report", f.report, "write a Markdown report (and its SVG figure) to PATH");
+  LyapFlags lf;
+  CLI::App* ly = add_lyap(app, lf);
   const std::string command = cli::command_line(argc, argv);
-  return cli::run_main(kTool, app, argc, argv,
-                       [&] { return synthesize_command(*syn, f, command); });
+  return cli::run_main(kTool, app, argc, argv, [&] {
+    if (ly->parsed()) return lyap_command(*ly, lf);
+    return synthesize_command(*syn, f, command);
+  });
 }

@@ -64,6 +64,19 @@ int run_filter(const FilterFlags& f, const CLI::App& sub, const std::string& com
     for (const char* flag : {"--alpha", "--beta", "--eps", "--eps0", "--gamma", "--tau"})
       if (sub.count(flag) > 0)
         return cli::report_error(kTool, invalid_input(fmt::format("filter: {} needs --type", flag)));
+  } else {
+    // Parameters the chosen filter pair does not contain are refused, not ignored.
+    const auto type = parse_filter_type(f.type, "--type");
+    if (!type) return cli::report_error(kTool, type.error());
+    Status unused = cli::reject_flags(sub, {"--name"}, "names a --num/--den filter only");
+    if (unused.ok() && *type != FilterType::kType2)
+      unused = cli::reject_flags(sub, {"--gamma", "--tau"},
+                                 "does not apply to --type " + f.type +
+                                     " (γ, τ are type 2's G_P, eq. 22)");
+    if (unused.ok() && *type == FilterType::kPi)
+      unused = cli::reject_flags(sub, {"--eps"},
+                                 "does not apply to --type pi (its PI law has no leak ε)");
+    if (!unused.ok()) return cli::report_error(kTool, unused.error());
   }
   FilterCheckOptions options;
   if (!f.band.empty()) {

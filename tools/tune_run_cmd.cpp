@@ -303,7 +303,7 @@ std::function<int()> add_run_command(CLI::App& app, const std::string& command) 
   sub->add_option("--max-time", flags->max_time,
                   "wall-time limit in s for the whole run: optimisation, profiles, validation (0 = "
                   "none)");
-  sub->add_option("--seed", flags->seed, "seed of NLopt's generator (default 1)");
+  sub->add_option("--seed", flags->seed, "seed of NLopt's generator (default 1)")->check(unsigned_integer());
   sub->add_option("--threads", flags->threads, "threads per candidate (default: all cores)");
   sub->add_option("--checkpoint", flags->checkpoint, "JSON-lines file of every evaluation");
   sub->add_flag("--resume", flags->resume, "replay --checkpoint and continue");

@@ -3,10 +3,12 @@
 // report; or `--paper-report PATH`, the runs behind the paper's Figs. 5–9.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <tuple>
-
 #include <iostream>
+#include <optional>
 
 #include "cli_common.h"
 #include "ermcsi/config/tuned_controller_file.h"
@@ -16,6 +18,7 @@
 #include "ermcsi/core/file_io.h"
 #include "ermcsi/core/parse.h"
 #include "ermcsi/report/simulation_report.h"
+#include "ermcsi/sim/step_info.h"
 #include "ermcsi/studies/paper_reproduction.h"
 #include "tune_commands.h"
 
@@ -80,6 +83,31 @@ Status apply_model_flags(const SimFlags& f, const CLI::App& sub, SimulationConfi
   return Status::Ok();
 }
 
+// A flag for a controller kind other than the chosen one is refused, not ignored.
+Status check_controller_flags(const CLI::App& sub, ControllerKind kind) {
+  const std::string name = to_string(kind);
+  const std::string why = "does not apply to --controller " + name;
+  using K = ControllerKind;
+  if (kind != K::kPid)
+    ERMCSI_RETURN_IF_ERROR(cli::reject_flags(sub, {"--kp", "--ki", "--kd", "--anti-windup"},
+                                             why + " (PID gains; use --controller pid)"));
+  if (kind == K::kPid || kind == K::kOff)
+    ERMCSI_RETURN_IF_ERROR(cli::reject_flags(
+        sub, {"--alpha", "--beta", "--eps", "--eps0", "--gamma", "--tau", "--d"},
+        why + " (adaptive-gain and compensator parameters)"));
+  if (kind == K::kErMcsi || kind == K::kMcs)
+    ERMCSI_RETURN_IF_ERROR(cli::reject_flags(sub, {"--eps", "--eps0", "--gamma", "--tau"},
+                                             why + " (its PI laws use only --alpha, --beta)"));
+  if (kind == K::kType1)
+    ERMCSI_RETURN_IF_ERROR(cli::reject_flags(sub, {"--gamma", "--tau"},
+                                             why + " (γ, τ are type 2's G_P, eq. 22)"));
+  if (kind == K::kGeneralized)
+    ERMCSI_RETURN_IF_ERROR(cli::reject_flags(
+        sub, {"--alpha", "--beta", "--eps", "--gamma", "--tau"},
+        why + " (G_P, G_F come from [controller] g_p_num/g_p_den/g_f_num/g_f_den)"));
+  return Status::Ok();
+}
+
 Status apply_flags(const SimFlags& f, const CLI::App& sub, SimulationConfig* c) {
   ERMCSI_RETURN_IF_ERROR(apply_model_flags(f, sub, c));
   if (sub.count("--controller")) {
@@ -111,8 +139,16 @@ Status apply_flags(const SimFlags& f, const CLI::App& sub, SimulationConfig* c) 
   ERMCSI_RETURN_IF_ERROR(gains("--kp", f.kp, &c->controller.kp));
   ERMCSI_RETURN_IF_ERROR(gains("--ki", f.ki, &c->controller.ki));
   ERMCSI_RETURN_IF_ERROR(gains("--kd", f.kd, &c->controller.kd));
+  ERMCSI_RETURN_IF_ERROR(check_controller_flags(sub, c->controller.kind));
   if (sub.count("--duration")) c->scenario.duration = f.duration;
-  if (sub.count("--seed")) c->scenario.noise.seed = f.seed;
+  if (sub.count("--seed")) {
+    if (!c->scenario.noise.velocity && !c->scenario.noise.position)
+      return invalid_input(fmt::format(
+          "--seed: scenario '{}' has no observation noise, so the seed would change nothing (use "
+          "a noise scenario, e.g. --scenario paper-noise, or [scenario.noise] in --config)",
+          c->scenario.name));
+    c->scenario.noise.seed = f.seed;
+  }
   if (sub.count("--rtol")) c->simulator.rtol = f.rtol;
   if (sub.count("--sample-rate")) c->simulator.sample_rate = f.sample_rate;
   if (sub.count("--max-wall-seconds")) c->simulator.max_wall_seconds = f.max_wall;
@@ -122,6 +158,28 @@ Status apply_flags(const SimFlags& f, const CLI::App& sub, SimulationConfig* c) 
   if (!c->robot) ERMCSI_RETURN_IF_ERROR(c->scenario.Validate());
   ERMCSI_RETURN_IF_ERROR(c->controller.filters.Validate());
   ERMCSI_RETURN_IF_ERROR(c->simulator.Validate());
+  return Status::Ok();
+}
+
+// --paper-report runs the paper's fixed runs: only --seed, --threads, --no-convergence-check,
+// --pid-normal, --pid-strict apply; the other flags (and only they) are refused without it.
+Status check_mode_flags(const CLI::App& sub, bool paper) {
+  const std::vector<std::string> paper_only = {"--threads", "--no-convergence-check",
+                                               "--pid-normal", "--pid-strict"};
+  for (const CLI::Option* o : sub.get_options()) {
+    if (o->count() == 0 || o->get_lnames().empty()) continue;
+    const std::string flag = "--" + o->get_lnames().front();
+    const bool only_paper =
+        std::find(paper_only.begin(), paper_only.end(), flag) != paper_only.end();
+    if (paper && !only_paper && flag != "--paper-report" && flag != "--seed")
+      return invalid_input(fmt::format("{}: does not apply with --paper-report (it runs the "
+                                       "paper's fixed scenarios; only --seed, --threads, "
+                                       "--no-convergence-check, --pid-normal and --pid-strict go "
+                                       "with it)",
+                                       flag));
+    if (!paper && only_paper)
+      return invalid_input(fmt::format("{}: only applies with --paper-report PATH", flag));
+  }
   return Status::Ok();
 }
 
@@ -152,10 +210,39 @@ int run_paper(const SimFlags& f, const std::string& command) {
   return cli::kExitOk;
 }
 
+// The stepinfo characteristics of every joint; nullopt (with a note on stderr) if not measurable.
+std::optional<nlohmann::json> step_response(const SimulationResult& r, const ClosedLoopSpec& spec) {
+  const StepInfoOptions options;
+  auto steps = trajectory_step_response(r.trajectory, spec.scenario.reference, options);
+  if (!steps) {
+    std::fprintf(stderr, "%s: warning: no step response: %s\n", kTool, steps.message().c_str());
+    return std::nullopt;
+  }
+  return step_response_json(*steps, options);
+}
+
+// One line per joint: the worst case over its reference steps.
+std::string step_response_text(const nlohmann::json& steps) {
+  const auto num = [](const nlohmann::json& v, const char* unit) {
+    return v.is_number() ? fmt::format("{:.4g}{}", v.get<double>(), unit) : std::string("n/a");
+  };
+  std::string out = "step response (theta vs r; rise 10-90 %, settling 2 %, worst step):\n";
+  for (const auto& joint : steps["joints"]) {
+    const auto& s = joint["summary"];
+    out += fmt::format("  joint {}: {} steps, {} settled, rise {}, settling {}, overshoot {}, "
+                       "|e_ss| {}\n",
+                       joint["joint"].get<int>(), s["steps"].get<int>(), s["settled"].get<int>(),
+                       num(s["max_rise_time"], " s"), num(s["max_settling_time"], " s"),
+                       num(s["max_overshoot_percent"], " %"),
+                       num(s["max_abs_steady_state_error"], " rad"));
+  }
+  return out;
+}
+
 int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& command) {
+  if (const Status s = check_mode_flags(sub, sub.count("--paper-report") > 0); !s.ok())
+    return cli::report_error(kTool, s.error());
   if (!f.paper_report.empty()) return run_paper(f, command);
-  if (!f.pid_normal.empty() || !f.pid_strict.empty())
-    return cli::report_error(kTool, invalid_input("--pid-normal/--pid-strict: apply to --paper-report only"));
   SimulationConfig c;
   if (!f.config.empty()) {
     if (const Status s = load_simulation_config(f.config, &c); !s.ok())
@@ -165,7 +252,9 @@ int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& comm
   for (const std::string* p : {&f.csv, &f.report})
     if (!p->empty())
       if (const Status w = check_writable(*p); !w.ok()) return cli::report_error(kTool, w.error());
-  c.simulator.record_trajectory = !f.csv.empty() || !f.report.empty();
+  // Recorded always: the step-response characteristics are measured on it (recording only
+  // samples CVODE's interpolant; the integration is the same).
+  c.simulator.record_trajectory = true;
   auto spec = closed_loop_spec(c);
   if (!spec) return cli::report_error(kTool, spec.error());
   auto r = simulate(*spec, c.simulator);
@@ -182,10 +271,15 @@ int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& comm
             *r, c.scenario, c.controller, c.simulator, f.report, command));
         !s.ok())
       return cli::report_error(kTool, s.error());
-  if (f.json)
-    std::cout << simulation_json(*r).dump(2) << "\n";
-  else
+  const std::optional<nlohmann::json> steps = step_response(*r, *spec);
+  if (f.json) {
+    nlohmann::json j = simulation_json(*r);
+    if (steps) j["step_response"] = *steps;
+    std::cout << j.dump(2) << "\n";
+  } else {
     std::cout << r->FullReport();
+    if (steps) std::cout << step_response_text(*steps);
+  }
   return cli::kExitOk;
 }
 
@@ -220,12 +314,13 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
   sub->add_option("--gamma", f->gamma, "γ of eq. (22) in s, > 0 (default 0.01)");
   sub->add_option("--tau", f->tau, "τ of eq. (22), > 0 (default √2)");
   sub->add_option("--d", f->d, "d of the compensator, eq. (20), > 0.5 (default 1)");
-  sub->add_option("--kp", f->kp, "PID proportional gains, one per joint (K1,K2)");
-  sub->add_option("--ki", f->ki, "PID integral gains, one per joint");
-  sub->add_option("--kd", f->kd, "PID derivative gains, one per joint");
-  sub->add_flag("--anti-windup", f->anti_windup, "PID: conditional integration");
+  sub->add_option("--kp", f->kp, "PID proportional gains, one per joint (K1,K2); --controller pid");
+  sub->add_option("--ki", f->ki, "PID integral gains, one per joint; --controller pid");
+  sub->add_option("--kd", f->kd, "PID derivative gains, one per joint; --controller pid");
+  sub->add_flag("--anti-windup", f->anti_windup, "PID: conditional integration; --controller pid");
   sub->add_option("--duration", f->duration, "simulated time in s, (0, 1e6]");
-  sub->add_option("--seed", f->seed, "noise seed (default 1)");
+  sub->add_option("--seed", f->seed, "noise seed, [0, 2^64 - 1] (default 1); noise scenarios only")
+      ->check(cli::unsigned_integer());
   sub->add_option("--rtol", f->rtol, "CVODE relative tolerance, (0, 1e-2] (default 1e-12)");
   sub->add_option("--sample-rate", f->sample_rate,
                   "controller rate in Hz with zero-order hold (default 0 = continuous)");
@@ -235,12 +330,16 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
   sub->add_flag("--check-sensitivity", f->check_sensitivity,
                 "rerun with θ1(0) moved by 1e-10 rad and report the largest θ difference (with "
                 "--check-convergence: between the two tighter runs)");
-  sub->add_flag("--json", f->json, "print metrics and solver statistics as JSON");
-  sub->add_option("--csv", f->csv, "write the 1 ms time series as CSV");
+  sub->add_flag("--json", f->json,
+                "print metrics, solver statistics and the per-joint step-response "
+                "characteristics (stepinfo: rise, settling, overshoot, peak, e_ss) as JSON");
+  sub->add_option("--csv", f->csv,
+                  "write the 1 ms time series as CSV; the header carries units, "
+                  "\"t [s],r1 [rad],...,u1 [N m],...\"");
   sub->add_option("--report", f->report, "write a Markdown report with SVG plots");
   sub->add_option("--paper-report", f->paper_report,
-                  "run the paper's Figs. 5-9 and write this Markdown report (other flags ignored "
-                  "except --seed, --threads)");
+                  "run the paper's Figs. 5-9 and write this Markdown report (only --seed, "
+                  "--threads, --no-convergence-check go with it; other flags are refused)");
   sub->add_option("--threads", f->threads, "concurrent runs for --paper-report (default 2)");
   sub->add_option("--pid-normal", f->pid_normal,
                   "--paper-report: the PID of Fig. 5 from 'ermcsi-tune run --controller pid --json' "

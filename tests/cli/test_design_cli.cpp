@@ -182,10 +182,12 @@ TEST_CASE("bad inputs exit 2 with a one-line message naming the field, and write
   expect_refusal("--d 0.5" + rep, "d: value 0.5 is outside the allowed range (0.5, inf)");
   expect_refusal("--dof 0" + rep, "dof: value 0");
   expect_refusal("--dof 2 --settling-time 0.3,0.3,0.3" + rep, "joints: 3 joint specs given");
-  expect_refusal("--order 3" + rep, "settling_time: only defines a second-order block");
+  expect_refusal("--order 3" + rep, "--order: n = 3 needs a model of that order: give --coeffs");
   expect_refusal("--coeffs 1,1,-1" + rep, "real part >= 0");
   expect_refusal("--order 3 --coeffs 1,2" + rep, "coeffs: has 2 entries but order = 3 needs 4");
-  expect_refusal("--coeffs 1,6,11,6" + rep, "q: 'paper' needs a decoupled second-order model");
+  expect_refusal("--coeffs 1,6,11,6 --q paper" + rep,
+                 "q: 'paper' needs a decoupled second-order model");
+  expect_refusal("--q ident" + rep, "--q: 'ident' is neither 'paper' nor 'identity'");
   expect_refusal("--coeffs 6,11,6 --q identity" + rep, "--coeffs: the leading coefficient is 6, not 1");
   expect_refusal("--coeffs 1" + rep, "--coeffs: has 1 entry");
   expect_refusal("--coeffs '[1 2; 100]'" + rep, "--coeffs");
@@ -208,4 +210,77 @@ TEST_CASE("bad inputs exit 2 with a one-line message naming the field, and write
   // No subcommand is a usage error too.
   const auto r = run_command(tool("ermcsi-design"));
   CHECK(r.exit_code == 2);
+}
+
+TEST_CASE("q defaults to the identity for a model that is not second order, and says so",
+          "[cli][design]") {
+  const auto r = run_command(design() + " --coeffs '[1 6 11 6]' --json");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["inputs"]["q"] == "identity");
+  REQUIRE(j["notes"].size() == 1);
+  CHECK_THAT(j["notes"][0].get<std::string>(), Catch::Contains("Q = I"));
+  const auto text = run_command(design() + " --coeffs 1,6,11,6");
+  REQUIRE(text.exit_code == 0);
+  CHECK_THAT(text.out, Catch::Contains("note: Q = I, the default for order n = 3"));
+  // Second order keeps the paper's Q, and an explicit --q is never overridden.
+  const auto two = run_command(design() + " --coeffs 1,2,100 --json");
+  REQUIRE(two.exit_code == 0);
+  CHECK(nlohmann::json::parse(two.out)["inputs"]["q"] == "paper");
+  CHECK(nlohmann::json::parse(two.out)["notes"].empty());
+}
+
+TEST_CASE("ermcsi-design lyap: MATLAB's lyap(A', Q), JSON, and exit 1 for a non-Hurwitz A",
+          "[cli][design][lyap]") {
+  // MATLAB's documented example lyap([1 2; -3 -4], [3 1; 1 1]) = [37/6 -23/6; -23/6 3] solves
+  // A X + X Aᵀ + Q = 0; ermcsi solves Aᵀ P + P A = −Q, so it gets the transpose of that A.
+  const fs::path dir = temp_dir("lyap");
+  write(dir / "a.txt", "1 -3
+2 -4
+");
+  const auto r = run_command(tool("ermcsi-design") + " lyap --A " + (dir / "a.txt").string() +
+                             " --Q '[3 1; 1 1]' --json");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(at(j["P"], 0, 0) == Approx(37.0 / 6.0).epsilon(1e-14));
+  CHECK(at(j["P"], 0, 1) == Approx(-23.0 / 6.0).epsilon(1e-14));
+  CHECK(at(j["P"], 1, 0) == Approx(-23.0 / 6.0).epsilon(1e-14));
+  CHECK(at(j["P"], 1, 1) == Approx(3.0).epsilon(1e-14));
+  CHECK(j["hurwitz"] == true);
+  CHECK(j["passed"] == true);
+  CHECK(j["condition_method"] == "kronecker-svd");
+  CHECK(j["forward_error_bound_rigorous"] == true);
+  CHECK(j["forward_error_bound"].get<double>() < 1e-13);
+  CHECK(j["forward_error_bound"].get<double>() >= 0.0);
+  // Text output names the MATLAB equivalent.
+  const auto text = run_command(tool("ermcsi-design") + " lyap --A '[0 1; -4 -4]' --Q '[1 0; 0 1]'");
+  REQUIRE(text.exit_code == 0);
+  CHECK_THAT(text.out, Catch::Contains("lyap(A', Q)"));
+  CHECK_THAT(text.out, Catch::Contains("forward error"));
+  // Not Hurwitz (eigenvalues 1, -2: λ_i + λ_j ≠ 0): P is printed, exit 1 with the reason.
+  const auto bad = run_command(tool("ermcsi-design") + " lyap --A '[1 0; 0 -2]' --Q '[1 0; 0 1]' --json");
+  CHECK(bad.exit_code == 1);
+  CHECK_THAT(bad.err, Catch::Contains("not Hurwitz"));
+  const auto jb = nlohmann::json::parse(bad.out);
+  CHECK(jb["hurwitz"] == false);
+  CHECK(at(jb["P"], 0, 0) == Approx(-0.5));  // 2 p = −1
+  // Singular (λ = 1, −1): no P, exit 1.
+  const auto sing = run_command(tool("ermcsi-design") + " lyap --A '[1 0; 0 -1]' --Q '[1 0; 0 1]'");
+  CHECK(sing.exit_code == 1);
+  CHECK_THAT(sing.err, Catch::Contains("singular"));
+  CHECK(sing.out.empty());
+  // The help names MATLAB's convention.
+  const auto help = run_command(tool("ermcsi-design") + " lyap --help");
+  CHECK_THAT(help.out, Catch::Contains("lyap(A', Q)"));
+}
+
+TEST_CASE("a mistyped flag or subcommand is named with the closest one", "[cli][design]") {
+  const auto flag = run_command(design() + " --setling-time 0.3");
+  CHECK(flag.exit_code == 2);
+  CHECK_THAT(flag.err, Catch::Contains("did you mean '--settling-time'"));
+  const auto sub = run_command(tool("ermcsi-design") + " lyapp --A x --Q y");
+  CHECK(sub.exit_code == 2);
+  CHECK_THAT(sub.err, Catch::Contains("did you mean 'lyap'"));
 }

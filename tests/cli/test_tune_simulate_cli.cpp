@@ -1,9 +1,13 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "support/run_command.h"
 
@@ -42,8 +46,9 @@ TEST_CASE("ermcsi-tune simulate writes the CSV with the issue's columns and a re
                              "/run.md");
   REQUIRE(r.exit_code == 0);
   const std::string csv = ermcsi_test::slurp(dir + "/run.csv");
-  CHECK(csv.rfind("t,r1,r2,theta_bar1,theta_bar2,theta1,theta2,dtheta1,dtheta2,u_cmd1,u_cmd2,u1,"
-                  "u2\n",
+  CHECK(csv.rfind("t [s],r1 [rad],r2 [rad],theta_bar1 [rad],theta_bar2 [rad],theta1 [rad],"
+                  "theta2 [rad],dtheta1 [rad/s],dtheta2 [rad/s],u_cmd1 [N m],u_cmd2 [N m],"
+                  "u1 [N m],u2 [N m]\n",
                   0) == 0);
   // 1 ms grid over 0.1 s: header + 101 rows.
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 102);
@@ -52,7 +57,8 @@ TEST_CASE("ermcsi-tune simulate writes the CSV with the issue's columns and a re
   CHECK(std::filesystem::exists(dir + "/run-joints.svg"));
   const auto r2 = run_command(sim() + " --duration 0.05 --csv " + dir + "/k.csv");
   REQUIRE(r2.exit_code == 0);
-  CHECK(ermcsi_test::slurp(dir + "/k.csv").find(",u2,KF_1_1,KF_1_2,") != std::string::npos);
+  CHECK(ermcsi_test::slurp(dir + "/k.csv").find(",u2 [N m],KF_1_1 [gain],KF_1_2 [gain],") !=
+        std::string::npos);
 }
 
 TEST_CASE("ermcsi-tune simulate: bad input exits 2 naming the field, writes nothing",
@@ -103,4 +109,68 @@ TEST_CASE("ermcsi-tune simulate: wall-time limit gives a clear 'too slow' outcom
   const auto r = run_command(sim() + " --scenario paper-noise --max-wall-seconds 0.05");
   CHECK(r.exit_code == 1);
   CHECK(r.err.find("too slow") != std::string::npos);
+}
+
+TEST_CASE("ermcsi-tune simulate --json: stepinfo characteristics per joint and reference step",
+          "[cli][simulate]") {
+  // paper-normal, 2.35 s: joint 1 steps 0 -> 1 at 0, 1 -> 0 at 1, 0 -> 1 at 2 (a 0.35 s window:
+  // long enough to rise, too short to settle); joint 2 steps at 0.5 and 1.5. The reference model
+  // is critically damped with t_s = 0.3 s (ω_n = 13.3 rad/s): rise 3.36/ω_n = 0.25 s, 2 % settling
+  // 5.83/ω_n = 0.44 s, no overshoot. Type 2 follows it, slowed or sped up where the torque limit
+  // (30 N m on joint 1) saturates: measured rise 0.18–0.25 s, settling 0.33–0.48 s, overshoot
+  // below 1.2 %. The ranges below are the model's figures ± 40 %, wide enough for that and
+  // narrow enough to catch a wrong window, sign or threshold.
+  const auto r = run_command(sim() + " --duration 2.35 --json");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& s = j["step_response"];
+  CHECK(s["settling_band"].get<double>() == 0.02);
+  REQUIRE(s["joints"].size() == 2);
+  const auto& j1 = s["joints"][0];
+  REQUIRE(j1["steps"].size() == 3);
+  CHECK(j1["steps"][0]["start_time"].get<double>() == 0.0);
+  CHECK(j1["steps"][1]["start_time"].get<double>() == 1.0);
+  CHECK(j1["steps"][1]["final"].get<double>() == 0.0);
+  CHECK(s["joints"][1]["steps"].size() == 2);
+  for (const auto* joint : {&j1, &s["joints"][1]})
+    for (const auto& step : (*joint)["steps"]) {
+      const bool last = step["end_time"].get<double>() == 2.35 && joint == &j1;
+      CHECK(step["status"] == (last ? "not settled" : "settled"));
+      CHECK(step["rise_time"].get<double>() > 0.6 * 0.2518);
+      CHECK(step["rise_time"].get<double>() < 1.4 * 0.2518);
+      if (!last) {
+        CHECK(step["settling_time"].get<double>() > 0.6 * 0.4375);
+        CHECK(step["settling_time"].get<double>() < 1.4 * 0.4375);
+        CHECK(std::abs(step["steady_state_error"].get<double>()) < 1e-3);
+      }
+      CHECK(step["overshoot_percent"].get<double>() < 2.0);
+    }
+  CHECK(j1["summary"]["steps"] == 3);
+  CHECK(j1["summary"]["settled"] == 2);
+  CHECK(j1["summary"]["max_settling_time"].is_null());  // the last window is too short
+  // Text mode prints one summary line per joint.
+  const auto t = run_command(sim() + " --duration 1.2");
+  REQUIRE(t.exit_code == 0);
+  CHECK_THAT(t.out, Catch::Contains("joint 1: 2 steps"));
+}
+
+TEST_CASE("ermcsi-tune simulate refuses flags that do not apply", "[cli][simulate]") {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--controller type1 --kp 1,2", "--kp: does not apply to --controller type1"},
+      {"--threads 3", "--threads: only applies with --paper-report"},
+      {"--seed 2", "--seed: scenario 'paper-normal' has no observation noise"},
+      {"--scenario paper-noise --seed -1", "--seed"},
+      {"--kpp 1", "did you mean '--kp'"},
+  };
+  for (const auto& [args, message] : cases) {
+    INFO(args);
+    const auto r = run_command(sim() + " " + args);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains(message));
+    CHECK(r.out.empty());
+  }
+  const auto typo = run_command(tool("ermcsi-tune") + " simulat");
+  CHECK(typo.exit_code == 2);
+  CHECK_THAT(typo.err, Catch::Contains("did you mean 'simulate'"));
 }
