@@ -236,9 +236,7 @@ TEST_CASE("ermcsi-design lyap: MATLAB's lyap(A', Q), JSON, and exit 1 for a non-
   // MATLAB's documented example lyap([1 2; -3 -4], [3 1; 1 1]) = [37/6 -23/6; -23/6 3] solves
   // A X + X Aᵀ + Q = 0; ermcsi solves Aᵀ P + P A = −Q, so it gets the transpose of that A.
   const fs::path dir = temp_dir("lyap");
-  write(dir / "a.txt", "1 -3
-2 -4
-");
+  write(dir / "a.txt", "1 -3\n2 -4\n");
   const auto r = run_command(tool("ermcsi-design") + " lyap --A " + (dir / "a.txt").string() +
                              " --Q '[3 1; 1 1]' --json");
   INFO(r.err);
