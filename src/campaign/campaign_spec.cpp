@@ -97,7 +97,7 @@ Status CampaignSpec::Validate() const {
     ERMCSI_RETURN_IF_ERROR(u.Validate(field));
     ERMCSI_RETURN_IF_ERROR(validate_applicability(*this, u, field));
   }
-  for (const Requirement& r : requirements) {
+  for (const MetricThreshold& r : requirements) {
     const std::string field = "campaign.requirements." + r.metric;
     if (sample_metric_index(r.metric) < 0)
       return invalid_input(field + ": unknown metric (" + fmt::format("{}", fmt::join(sample_metric_names(), ", ")) + ")");

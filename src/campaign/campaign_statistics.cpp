@@ -56,7 +56,7 @@ ControllerResult controller_result(const CampaignSpec& spec, const CampaignResul
   const ControllerKind kind = spec.controllers[k].nominal.controller.kind;
   for (int i = 0; i < static_cast<int>(sample_metric_names().size()); ++i)
     if (sample_metric_applies(i, kind)) c.metrics.push_back(metric_result(recs, i, stream(b, k, i, 0)));
-  for (const Requirement& q : spec.requirements) {
+  for (const MetricThreshold& q : spec.requirements) {
     RequirementResult rr;
     rr.requirement = q;
     rr.n = n;

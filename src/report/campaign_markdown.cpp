@@ -101,7 +101,7 @@ Plot ecdf(const CampaignSpec& spec, const CampaignResult& r, int metric) {
     }
     p.series.push_back(std::move(s));
   }
-  for (const Requirement& q : spec.requirements)
+  for (const MetricThreshold& q : spec.requirements)
     if (sample_metric_index(q.metric) == metric) p.vlines.push_back(q.threshold);
   return p;
 }

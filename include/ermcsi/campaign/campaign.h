@@ -32,8 +32,9 @@ struct CampaignController {
   std::string description;
 };
 
-/// A requirement: the sample violates it when metric > threshold (or the run did not complete).
-struct Requirement {
+/// A requirement on one metric: the sample violates it when metric > threshold (or the run did
+/// not complete).
+struct MetricThreshold {
   std::string metric;        ///< a name of sample_metric_names()
   double threshold = 0.0;    ///< finite, in the metric's unit
 };
@@ -45,7 +46,7 @@ struct CampaignSpec {
   /// (or other) robot, perturbed through RobotModel::with_payload; no mass scale.
   bool paper_arm = true;
   std::vector<Uncertainty> uncertainties;  ///< at most one per quantity
-  std::vector<Requirement> requirements;
+  std::vector<MetricThreshold> requirements;
   SimulatorOptions simulator;              ///< record_trajectory is forced off
   SamplingMethod sampling = SamplingMethod::kSobol;
   long samples = 64;                       ///< N, [1, limits::kMaxCampaignSamples]
@@ -85,7 +86,7 @@ struct SampleRecord {
 };
 
 struct RequirementResult {
-  Requirement requirement;
+  MetricThreshold requirement;
   long violations = 0, n = 0;
   Interval probability;  ///< Wilson 95 % interval of violations / n
 };
