@@ -84,6 +84,9 @@ option(ERMCSI_WITH_MPI "Distribute campaigns over MPI ranks (needs an MPI librar
 if(ERMCSI_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
+# MATLAB MAT-files (core stage, private); Debian's libmatio ships only a pkg-config file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(matio REQUIRED IMPORTED_TARGET matio)
 
 # ermcsi/version.h: the version, and the commit at configure time ("unknown" outside git).
 set(ERMCSI_GIT_COMMIT "unknown")

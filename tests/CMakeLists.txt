@@ -57,6 +57,10 @@ endfunction()
 foreach(stage IN LISTS ERMCSI_STAGES ITEMS cli)
   ermcsi_stage_tests(${stage})
 endforeach()
+# The MAT-file tests write variables of classes ermcsi never writes with matio's C API.
+if(TARGET test_core)
+  target_link_libraries(test_core PRIVATE PkgConfig::matio)
+endif()
 # The CLI tests drive the real executables, so those must be built first.
 if(TARGET test_cli)
   target_link_libraries(test_cli PRIVATE ermcsi)

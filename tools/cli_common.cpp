@@ -17,6 +17,7 @@
 #include <limits>
 
 #include "ermcsi/core/suggest.h"
+#include "ermcsi/core/mat_file.h"
 #include "ermcsi/version.h"
 
 namespace ermcsi::cli {
@@ -72,12 +73,12 @@ std::string version_text(const std::string& tool) {
   return fmt::format(
       "{} {} (commit {})\n"
       "Eigen {}.{}.{}, SUNDIALS {}, Ceres {}, NLopt {}.{}.{}, fmt {}.{}.{}, orocos_kdl {}, "
-      "urdfdom {}, toml++ {}, nlohmann_json {}, CLI11 {}",
+      "urdfdom {}, toml++ {}, nlohmann_json {}, CLI11 {}, {}",
       tool, ERMCSI_VERSION_STRING, ERMCSI_GIT_COMMIT, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
       EIGEN_MINOR_VERSION, sundials.data(), CERES_VERSION_STRING, nlopt_major, nlopt_minor,
       nlopt_bugfix, FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100,
       ERMCSI_OROCOS_KDL_VERSION, ERMCSI_URDFDOM_VERSION, ERMCSI_TOMLPLUSPLUS_VERSION,
-      ERMCSI_NLOHMANN_JSON_VERSION, CLI11_VERSION);
+      ERMCSI_NLOHMANN_JSON_VERSION, CLI11_VERSION, matio_version());
 }
 
 CLI::Validator unsigned_integer() {

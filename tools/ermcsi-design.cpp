@@ -16,6 +16,7 @@
 #include "ermcsi/design/compensator.h"
 #include "ermcsi/design/lyapunov.h"
 #include "ermcsi/report/design_report.h"
+#include "ermcsi/report/mat_export.h"
 
 namespace {
 
@@ -24,7 +25,7 @@ using namespace ermcsi;
 constexpr const char* kTool = "ermcsi-design";
 
 struct Flags {
-  std::string config, abar, q, report, robot, base, tip;
+  std::string config, abar, q, report, robot, base, tip, mat;
   int dof = 0, order = 0;
   std::string settling_time, wn, zeta, coeffs, d;
   double condition_warning = 0.0;
@@ -78,6 +79,8 @@ int synthesize_command(const CLI::App& app, const Flags& f, const std::string& c
       const Status writable = check_writable(path);
       if (!writable) return cli::report_error(kTool, writable.error());
     }
+  if (!f.mat.empty())
+    if (const Status w = check_writable(f.mat); !w) return cli::report_error(kTool, w.error());
   DesignOptions options = DesignOptions::paper();
   bool d_given = app.count("--d") > 0;
   std::optional<DesignOverrides> file;
@@ -112,6 +115,9 @@ int synthesize_command(const CLI::App& app, const Flags& f, const std::string& c
     const Status w = write_report_bundle(design_report_files(*result, f.report, command));
     if (!w) return cli::report_error(kTool, w.error());
   }
+  if (!f.mat.empty())
+    if (const Status w = write_mat_file(f.mat, design_mat_variables(*result)); !w)
+      return cli::report_error(kTool, w.error());
   if (f.json)
     std::cout << design_result_json(*result).dump(2) << "\n";
   else
@@ -198,10 +204,11 @@ int main(int argc, char** argv) {
                   "sⁿ + a_n sⁿ⁻¹ + … + a_1 of every joint in descending powers of s, leading 1 "
                   "included, as MATLAB writes it (\"1,2,100\" is s² + 2s + 100); n = entries − 1; "
                   "a leading coefficient other than 1 is refused");
-  syn->add_option("--abar", f.abar, "matrix file with a full Hurwitz mn x mn Ā (coupled model)");
+  syn->add_option("--abar", f.abar,
+                  "matrix file or FILE.mat:VARIABLE with a full Hurwitz mn x mn Ā (coupled model)");
   syn->add_option("--q", f.q,
-                  "paper | identity | FILE (symmetric positive definite); default paper for "
-                  "n = 2 joint blocks, identity for other orders and for --abar");
+                  "paper | identity | FILE | FILE.mat:VARIABLE (symmetric positive definite); "
+                  "default paper for n = 2 joint blocks, identity for other orders and for --abar");
   syn->add_option("--robot", f.robot,
                   "URDF file of the arm: m = its number of actuated joints (base to tip)");
   syn->add_option("--base", f.base, "--robot: first link of the chain (default: the root)");
@@ -211,6 +218,8 @@ int main(int argc, char** argv) {
                   "warn when the condition estimate exceeds this (default 1e8)");
   syn->add_flag("--json", f.json, "print one JSON object on stdout instead of the text summary");
   syn->add_option("--report", f.report, "write a Markdown report (and its SVG figure) to PATH");
+  syn->add_option("--mat", f.mat,
+                  "write Abar, Bbar, B_E, Q, P, C_E to this MATLAB MAT-file (v5)");
   LyapFlags lf;
   CLI::App* ly = add_lyap(app, lf);
   const std::string command = cli::command_line(argc, argv);

@@ -11,6 +11,7 @@
 #include "cli_common.h"
 #include "ermcsi/core/checks.h"
 #include "ermcsi/core/file_io.h"
+#include "ermcsi/core/mat_file.h"
 #include "ermcsi/core/parse.h"
 #include "ermcsi/design/compensator.h"
 #include "ermcsi/report/filter_report.h"
@@ -104,9 +105,9 @@ int run_filter(const FilterFlags& f, const CLI::App& sub, const std::string& com
   } else {
     if (sub.count("--num") == 0 || sub.count("--den") == 0)
       return cli::report_error(kTool, invalid_input("filter: --num and --den go together"));
-    auto num = parse_coefficient_list(f.num, "--num");
+    auto num = read_coefficient_argument(f.num, "--num");
     if (!num) return cli::report_error(kTool, num.error());
-    auto den = parse_coefficient_list(f.den, "--den");
+    auto den = read_coefficient_argument(f.den, "--den");
     if (!den) return cli::report_error(kTool, den.error());
     auto g = make_transfer_function(*num, *den, f.name, "--num/--den");
     if (!g) return cli::report_error(kTool, g.error());
@@ -235,8 +236,10 @@ int main(int argc, char** argv) {
   FilterFlags f;
   CLI::App* filter = app.add_subcommand(
       "filter", "Output strict passivity of G(s) (--num/--den) or of the paper's filter pair (--type)");
-  filter->add_option("--num", f.num, "numerator coefficients, descending powers of s: \"b_k,...,b_0\"");
-  filter->add_option("--den", f.den, "denominator coefficients, descending powers of s: \"a_k,...,a_0\"");
+  filter->add_option("--num", f.num, "numerator coefficients, descending powers of s: \"b_k,...,b_0\" or "
+                     "FILE.mat:VARIABLE (a vector)");
+  filter->add_option("--den", f.den, "denominator coefficients, descending powers of s: \"a_k,...,a_0\" or "
+                     "FILE.mat:VARIABLE (a vector)");
   filter->add_option("--name", f.name, "name of the filter in the output")->capture_default_str();
   filter->add_option("--type", f.type, "the paper's filters: 1 (eq. 21), 2 (eq. 22), pi (Remark 1)");
   filter->add_option("--alpha", f.params.alpha, "alpha of eqs. 21-22, (0, inf)")->capture_default_str();
@@ -257,9 +260,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   spr->add_option("--zeta", sf.zeta, "damping ratio of the reference model")->capture_default_str();
   spr->add_option("--d", sf.d, "free parameter d_i of section IV-C, (0.5, inf)")->capture_default_str();
-  spr->add_option("--A", sf.a_file, "matrix file for A (instead of the design flags)");
-  spr->add_option("--B", sf.b_file, "matrix file for B");
-  spr->add_option("--C", sf.c_file, "matrix file for C");
+  spr->add_option("--A", sf.a_file, "matrix file or FILE.mat:VARIABLE for A (instead of the design flags)");
+  spr->add_option("--B", sf.b_file, "matrix file or FILE.mat:VARIABLE for B");
+  spr->add_option("--C", sf.c_file, "matrix file or FILE.mat:VARIABLE for C");
   spr->add_flag("--json", sf.json, "print one JSON object instead of text");
 
   return cli::run_main(kTool, app, argc, argv, [&]() -> int {

@@ -17,6 +17,7 @@
 #include "ermcsi/core/checks.h"
 #include "ermcsi/core/file_io.h"
 #include "ermcsi/core/parse.h"
+#include "ermcsi/report/mat_export.h"
 #include "ermcsi/report/simulation_report.h"
 #include "ermcsi/sim/step_info.h"
 #include "ermcsi/studies/paper_reproduction.h"
@@ -30,7 +31,7 @@ constexpr const char* kTool = "ermcsi-tune";
 struct SimFlags {
   std::string config, scenario, controller, kp, ki, kd, csv, report, paper_report;
   std::string pid_normal, pid_strict;
-  std::string robot, base, tip, design, q0, reference_csv;
+  std::string robot, base, tip, design, q0, reference_csv, mat;
   double payload = 0;
   double alpha = 0, beta = 0, eps = 0, eps0 = 0, gamma = 0, tau = 0, d = 0, duration = 0,
          rtol = 0, sample_rate = 0, max_wall = 0;
@@ -242,6 +243,8 @@ std::string step_response_text(const nlohmann::json& steps) {
 int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& command) {
   if (const Status s = check_mode_flags(sub, sub.count("--paper-report") > 0); !s.ok())
     return cli::report_error(kTool, s.error());
+  if (!f.paper_report.empty() && !f.mat.empty())
+    return cli::report_error(kTool, invalid_input("--mat: writes one run; not with --paper-report"));
   if (!f.paper_report.empty()) return run_paper(f, command);
   SimulationConfig c;
   if (!f.config.empty()) {
@@ -249,7 +252,7 @@ int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& comm
       return cli::report_error(kTool, s.error());
   }
   if (const Status s = apply_flags(f, sub, &c); !s.ok()) return cli::report_error(kTool, s.error());
-  for (const std::string* p : {&f.csv, &f.report})
+  for (const std::string* p : {&f.csv, &f.report, &f.mat})
     if (!p->empty())
       if (const Status w = check_writable(*p); !w.ok()) return cli::report_error(kTool, w.error());
   // Recorded always: the step-response characteristics are measured on it (recording only
@@ -266,6 +269,11 @@ int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& comm
   if (!f.csv.empty())
     if (const Status s = write_file_atomic(f.csv, simulation_csv(*r)); !s.ok())
       return cli::report_error(kTool, s.error());
+  if (!f.mat.empty()) {
+    auto vars = simulation_mat_variables(*r);
+    const Status s = vars ? write_mat_file(f.mat, *vars) : vars.status();
+    if (!s.ok()) return cli::report_error(kTool, s.error());
+  }
   if (!f.report.empty())
     if (const Status s = write_report_bundle(simulation_report_files(
             *r, c.scenario, c.controller, c.simulator, f.report, command));
@@ -337,6 +345,9 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
                   "write the 1 ms time series as CSV; the header carries units, "
                   "\"t [s],r1 [rad],...,u1 [N m],...\"");
   sub->add_option("--report", f->report, "write a Markdown report with SVG plots");
+  sub->add_option("--mat", f->mat,
+                  "write the 1 ms time series to a MATLAB MAT-file (v5): trajectory (the CSV's "
+                  "columns), columns and units (cell arrays of names and units)");
   sub->add_option("--paper-report", f->paper_report,
                   "run the paper's Figs. 5-9 and write this Markdown report (only --seed, "
                   "--threads, --no-convergence-check go with it; other flags are refused)");

@@ -1,5 +1,7 @@
 #include "ermcsi/core/parse.h"
 
+#include "ermcsi/core/mat_file.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -207,6 +209,9 @@ Expected<Eigen::MatrixXd> read_matrix_argument(const std::string& text, const st
 }
 
 Expected<Eigen::MatrixXd> read_matrix_file(const std::string& path) {
+  auto ref = parse_mat_reference(path);
+  if (!ref) return ref.error();
+  if (*ref) return read_mat_matrix(**ref);
   auto text = read_text_file(path);
   if (!text) return text.error();
   return parse_matrix_text(*text, path);

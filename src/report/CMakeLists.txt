@@ -18,4 +18,5 @@ ermcsi_stage(report
     robot_report.cpp
     campaign_report.cpp
     campaign_markdown.cpp
+    mat_export.cpp
   DEPS ${report_deps})

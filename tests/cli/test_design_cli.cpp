@@ -118,7 +118,7 @@ TEST_CASE("every tool prints its version, commit and library versions", "[cli]")
     CHECK(r.exit_code == 0);
     CHECK(r.err.empty());
     CHECK(r.out.rfind(std::string(name) + " " + ERMCSI_VERSION_STRING + " (commit ", 0) == 0);
-    for (const char* dependency : {"Eigen 3.", "SUNDIALS 6.", "Ceres ", "NLopt ", "fmt ",
+    for (const char* dependency : {"Eigen 3.", "SUNDIALS 6.", "Ceres ", "NLopt ", "fmt ", "matio 1.",
                                    "orocos_kdl ", "urdfdom "})
       CHECK_THAT(r.out, Catch::Contains(dependency));
   }

@@ -37,7 +37,8 @@ Expected<Eigen::MatrixXd> parse_matrix_text(std::string_view text, const std::st
 /// (read_matrix_file). Errors name `field` ("--A: ...").
 Expected<Eigen::MatrixXd> read_matrix_argument(const std::string& text, const std::string& field);
 
-/// Reads and parses a matrix file (see parse_matrix_text).
+/// Reads and parses a matrix file (see parse_matrix_text), or, given "FILE.mat:VARIABLE", reads
+/// that variable of a MATLAB MAT-file (read_mat_matrix in mat_file.h).
 Expected<Eigen::MatrixXd> read_matrix_file(const std::string& path);
 
 }  // namespace ermcsi
