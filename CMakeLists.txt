@@ -106,6 +106,21 @@ configure_file(include/ermcsi/version.h.in ${PROJECT_BINARY_DIR}/include/ermcsi/
 add_subdirectory(src)
 add_subdirectory(tools)
 
+# The Python module (python/): on by default when pybind11, the Python development files and a
+# python3 with numpy are found (cmake/ermcsiFindPython.cmake). Off in the sanitizer and fuzz
+# builds: an instrumented module cannot be loaded into an uninstrumented python3.
+set(ermcsi_python_default OFF)
+if(NOT ERMCSI_SANITIZE AND NOT ERMCSI_FUZZ)
+  include(cmake/ermcsiFindPython.cmake)
+  set(ermcsi_python_default ${ermcsi_python_usable})
+endif()
+option(ERMCSI_WITH_PYTHON "Build the ermcsi Python module (pybind11)" ${ermcsi_python_default})
+if(ERMCSI_WITH_PYTHON)
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 REQUIRED CONFIG)
+  add_subdirectory(python)
+endif()
+
 if(ERMCSI_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -87,3 +87,19 @@ if(ERMCSI_WITH_MPI AND MPIEXEC_EXECUTABLE AND TARGET ermcsi-tune)
                        # every other campaign test.
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# The Python module from the build tree: each tests/python/test_*.py is one ctest running
+# Python's unittest with PYTHONPATH at build/python (where ermcsi/__init__.py and the compiled
+# ermcsi/_ermcsi*.so are).
+if(TARGET ermcsi_python)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file IN LISTS python_tests)
+    get_filename_component(test_module ${test_file} NAME_WE)
+    add_test(NAME "python: ${test_module}"
+             COMMAND ${Python_EXECUTABLE} -m unittest -v ${test_module}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties("python: ${test_module}" PROPERTIES
+      LABELS python TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ERMCSI_SOURCE_DIR=${PROJECT_SOURCE_DIR};ERMCSI_TOOLS_DIR=${PROJECT_BINARY_DIR}/tools")
+  endforeach()
+endif()

@@ -32,3 +32,17 @@ add_test(NAME "install: examples/consumer builds and runs against the installed 
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_install_test.cmake)
 set_tests_properties("install: examples/consumer builds and runs against the installed package"
                      PROPERTIES LABELS install TIMEOUT 900)
+
+# The Python module as installed: `import ermcsi` from PREFIX/ERMCSI_PYTHON_INSTALL_DIR.
+if(TARGET ermcsi_python)
+  add_test(NAME "install: import ermcsi from the installed prefix"
+    COMMAND ${CMAKE_COMMAND}
+      -DERMCSI_BUILD_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
+      -DPYTHON_INSTALL_DIR=${ERMCSI_PYTHON_INSTALL_DIR}
+      -DPYTHON_EXECUTABLE=${Python_EXECUTABLE}
+      -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python_install_test.cmake)
+  set_tests_properties("install: import ermcsi from the installed prefix"
+                       PROPERTIES LABELS "install;python" TIMEOUT 600)
+endif()

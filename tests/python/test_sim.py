@@ -1,0 +1,84 @@
+"""ermcsi.simulate: the arrays are the CLI's numbers, the metrics agree with the trajectory."""
+import csv
+import os
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import ermcsi
+
+SOURCE_DIR = os.environ.get("ERMCSI_SOURCE_DIR", "")
+TOOLS_DIR = os.environ.get("ERMCSI_TOOLS_DIR", "")
+
+
+class SimulateTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.traj, cls.metrics = ermcsi.simulate(controller="type1", duration=0.2)
+
+    def test_arrays_and_units(self):
+        t, theta = self.traj["t"], self.traj["theta"]
+        n = t.shape[0]
+        self.assertEqual(n, 201)  # 1 ms grid, both ends
+        np.testing.assert_allclose(np.diff(t), 1e-3, rtol=1e-9)
+        for name in ("r", "theta_bar", "theta", "dtheta", "u_cmd", "u"):
+            self.assertEqual(self.traj[name].shape, (n, 2), name)
+            self.assertTrue(np.all(np.isfinite(self.traj[name])), name)
+        rows, cols = self.traj["kf_shape"]
+        self.assertEqual(self.traj["kf"].shape, (n, rows * cols))
+        self.assertEqual(self.traj["units"]["theta"], "rad")
+        self.assertEqual(self.traj["units"]["dtheta"], "rad/s")
+        self.assertEqual(self.traj["units"]["u"], "N m")
+
+    def test_metrics_agree_with_the_trajectory(self):
+        err = np.abs(self.traj["theta_bar"] - self.traj["theta"])
+        # max |θ̄ − θ| over the solver's steps is at least its maximum on the 1 ms grid
+        for j in range(2):
+            self.assertGreaterEqual(self.metrics["max_abs_error"][j] * (1 + 1e-12), err[:, j].max())
+        # IAE on the solver's steps vs the trapezoid rule on the 1 ms grid: the error is smooth
+        # on that scale, so the two agree to ~1 % (the trapezoid error of a 1 ms grid)
+        iae_grid = np.trapz(err, self.traj["t"], axis=0)
+        np.testing.assert_allclose(self.metrics["iae"], iae_grid, rtol=2e-2)
+        self.assertIn("steps", self.metrics["solver"])
+
+    @unittest.skipUnless(TOOLS_DIR, "ERMCSI_TOOLS_DIR not set")
+    def test_same_numbers_as_the_cli_csv(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "run.csv")
+            subprocess.run([os.path.join(TOOLS_DIR, "ermcsi-tune"), "simulate", "--controller",
+                            "type1", "--duration", "0.2", "--csv", path], check=True,
+                           stdout=subprocess.DEVNULL)
+            with open(path, newline="") as f:
+                rows = list(csv.reader(f))
+        header, data = rows[0], np.array(rows[1:], dtype=float)
+        np.testing.assert_array_equal(data[:, header.index("t")], self.traj["t"])
+        for j in range(2):
+            # %.17g in the CSV round-trips doubles exactly
+            np.testing.assert_array_equal(data[:, header.index(f"theta{j + 1}")],
+                                          self.traj["theta"][:, j])
+            np.testing.assert_array_equal(data[:, header.index(f"u{j + 1}")], self.traj["u"][:, j])
+
+    @unittest.skipUnless(SOURCE_DIR, "ERMCSI_SOURCE_DIR not set")
+    def test_robot_from_urdf(self):
+        urdf = os.path.join(SOURCE_DIR, "robots", "paper-two-link.urdf")
+        traj, metrics = ermcsi.simulate(robot=urdf, duration=0.05)
+        self.assertEqual(traj["theta"].shape, (51, 2))
+        self.assertEqual(len(metrics["iae"]), 2)
+
+    def test_invalid_names_raise_value_error(self):
+        with self.assertRaisesRegex(ValueError, "controller"):
+            ermcsi.simulate(controller="type9")
+        with self.assertRaisesRegex(ValueError, "scenario"):
+            ermcsi.simulate(scenario="paper-nope")
+        with self.assertRaisesRegex(ValueError, "duration"):
+            ermcsi.simulate(duration=-1.0)
+        with self.assertRaisesRegex(ValueError, "seed"):
+            ermcsi.simulate(seed=-1)
+        with self.assertRaises(RuntimeError):
+            ermcsi.simulate(robot="/nonexistent/arm.urdf")
+
+
+if __name__ == "__main__":
+    unittest.main()
