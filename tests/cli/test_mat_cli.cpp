@@ -192,3 +192,21 @@ TEST_CASE("FILE.mat:VAR refusals name the file, the variable and what is expecte
   expect_refusal(tool("ermcsi-design") + " synthesize --zeta 0 --mat " + out, {"zeta"});
   CHECK_FALSE(fs::exists(out));
 }
+
+TEST_CASE("TOML abar/q = \"FILE.mat:VAR\" resolve FILE against the config's directory",
+          "[cli][mat]") {
+  const fs::path dir = temp_dir("toml");
+  Eigen::MatrixXd A(2, 2);
+  A << 0, 1, -100, -2;
+  REQUIRE(write_mat_file((dir / "model.mat").string(),
+                         {{"Abar", A}, {"Q", Eigen::MatrixXd::Identity(2, 2)}}).ok());
+  std::ofstream(dir / "d.toml") << "[design]\ndof = 1\nabar = \"model.mat:Abar\"\nq = \"model.mat:Q\"\n";
+  std::ofstream(dir / "bad.toml") << "[design]\ndof = 1\nabar = \"model.mat:Nope\"\n";
+  const std::string design = tool("ermcsi-design") + " synthesize --json --config ";
+  // from another working directory: the path is the config's, not the caller's
+  const auto j = run_json("cd / && " + design + (dir / "d.toml").string());
+  CHECK(from_json(j["Abar"]) == A);
+  CHECK(from_json(j["Q"]) == Eigen::MatrixXd::Identity(2, 2));
+  expect_refusal(design + (dir / "bad.toml").string(),
+                 {"design.abar", "model.mat:Nope", "no variable 'Nope'", "Abar, Q"});
+}
