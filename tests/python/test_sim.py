@@ -38,8 +38,10 @@ class SimulateTest(unittest.TestCase):
         for j in range(2):
             self.assertGreaterEqual(self.metrics["max_abs_error"][j] * (1 + 1e-12), err[:, j].max())
         # IAE on the solver's steps vs the trapezoid rule on the 1 ms grid: the error is smooth
-        # on that scale, so the two agree to ~1 % (the trapezoid error of a 1 ms grid)
-        iae_grid = np.trapz(err, self.traj["t"], axis=0)
+        # on that scale, so they differ by the trapezoid error only (measured 4e-6 and 3e-3
+        # relative for the two joints); 2e-2 leaves margin
+        trapezoid = getattr(np, "trapezoid", None) or np.trapz  # numpy 2 renamed trapz
+        iae_grid = trapezoid(err, self.traj["t"], axis=0)
         np.testing.assert_allclose(self.metrics["iae"], iae_grid, rtol=2e-2)
         self.assertIn("steps", self.metrics["solver"])
 
