@@ -62,6 +62,26 @@ class SimulateTest(unittest.TestCase):
                                           self.traj["theta"][:, j])
             np.testing.assert_array_equal(data[:, header.index(f"u{j + 1}")], self.traj["u"][:, j])
 
+    @unittest.skipUnless(TOOLS_DIR, "ERMCSI_TOOLS_DIR not set")
+    def test_config_file_as_the_cli_reads_it(self):
+        toml = ('[scenario]\nbase = "paper-strict"\nduration = 0.1\n'
+                '[controller]\nkind = "type1"\nalpha = 2e7\n')
+        with tempfile.TemporaryDirectory() as tmp:
+            config, path = os.path.join(tmp, "sim.toml"), os.path.join(tmp, "run.csv")
+            with open(config, "w") as f:
+                f.write(toml)
+            traj, _ = ermcsi.simulate(config=config)
+            subprocess.run([os.path.join(TOOLS_DIR, "ermcsi-tune"), "simulate", "--config", config,
+                            "--csv", path], check=True, stdout=subprocess.DEVNULL)
+            with open(path, newline="") as f:
+                rows = list(csv.reader(f))
+        data = np.array(rows[1:], dtype=float)
+        self.assertEqual(traj["t"].shape[0], 101)
+        np.testing.assert_array_equal(data[:, rows[0].index("theta1")], traj["theta"][:, 0])
+        # and the config really applied: α = 2e7 is not the default run
+        default, _ = ermcsi.simulate(scenario="paper-strict", controller="type1", duration=0.1)
+        self.assertFalse(np.array_equal(default["theta"], traj["theta"]))
+
     @unittest.skipUnless(SOURCE_DIR, "ERMCSI_SOURCE_DIR not set")
     def test_robot_from_urdf(self):
         urdf = os.path.join(SOURCE_DIR, "robots", "paper-two-link.urdf")
