@@ -4,20 +4,6 @@
 
 namespace ermcsi {
 
-std::vector<TrajectoryColumn> trajectory_columns(const Trajectory& tr) {
-  const int m = tr.theta.empty() ? 0 : static_cast<int>(tr.theta[0].size());
-  std::vector<TrajectoryColumn> cols = {{"t", "s"}};
-  const std::pair<const char*, const char*> signals[] = {
-      {"r", "rad"},    {"theta_bar", "rad"}, {"theta", "rad"},
-      {"dtheta", "rad/s"}, {"u_cmd", "N m"},  {"u", "N m"}};
-  for (const auto& [name, unit] : signals)
-    for (int j = 0; j < m; ++j) cols.push_back({fmt::format("{}{}", name, j + 1), unit});
-  for (int i = 0; i < tr.kf_rows; ++i)
-    for (int j = 0; j < tr.kf_cols; ++j)
-      cols.push_back({fmt::format("KF_{}_{}", i + 1, j + 1), "N m/rad"});
-  return cols;
-}
-
 Expected<std::vector<MatVariable>> simulation_mat_variables(const SimulationResult& r) {
   const Trajectory& tr = r.trajectory;
   const std::vector<TrajectoryColumn> cols = trajectory_columns(tr);

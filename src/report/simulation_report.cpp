@@ -145,8 +145,7 @@ nlohmann::json simulation_json(const SimulationResult& r) {
   return j;
 }
 
-std::vector<TrajectoryColumn> simulation_columns(const SimulationResult& r) {
-  const Trajectory& tr = r.trajectory;
+std::vector<TrajectoryColumn> trajectory_columns(const Trajectory& tr) {
   const int m = tr.theta.empty() ? 0 : static_cast<int>(tr.theta[0].size());
   std::vector<TrajectoryColumn> columns{{"t", "s"}};
   const std::pair<const char*, const char*> signals[] = {

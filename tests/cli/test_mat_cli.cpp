@@ -141,9 +141,14 @@ TEST_CASE("simulate --mat holds the CSV's columns and numbers with their units",
   std::ifstream in(csv);
   std::string header;
   std::getline(in, header);
-  std::vector<std::string> csv_columns;
+  // The CSV header is "name [unit],...": the .mat keeps names and units apart.
+  std::vector<std::string> csv_columns, csv_units;
   std::stringstream hs(header);
-  for (std::string c; std::getline(hs, c, ',');) csv_columns.push_back(c);
+  for (std::string c; std::getline(hs, c, ',');) {
+    const auto open = c.find(" [");
+    csv_columns.push_back(c.substr(0, open));
+    csv_units.push_back(open == std::string::npos ? "" : c.substr(open + 2, c.size() - open - 3));
+  }
   std::vector<std::vector<double>> rows;
   for (std::string line; std::getline(in, line);) {
     std::vector<double> row;
@@ -158,6 +163,7 @@ TEST_CASE("simulate --mat holds the CSV's columns and numbers with their units",
   REQUIRE(units.ok());
   REQUIRE(table.ok());
   CHECK(*columns == csv_columns);
+  CHECK(*units == csv_units);
   REQUIRE(units->size() == columns->size());
   CHECK((*units)[0] == "s");
   for (std::size_t c = 0; c < columns->size(); ++c) {

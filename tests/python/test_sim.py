@@ -54,7 +54,8 @@ class SimulateTest(unittest.TestCase):
                            stdout=subprocess.DEVNULL)
             with open(path, newline="") as f:
                 rows = list(csv.reader(f))
-        header, data = rows[0], np.array(rows[1:], dtype=float)
+        # The CSV header is "name [unit]"; compare by name.
+        header, data = [c.split(" [")[0] for c in rows[0]], np.array(rows[1:], dtype=float)
         np.testing.assert_array_equal(data[:, header.index("t")], self.traj["t"])
         for j in range(2):
             # %.17g in the CSV round-trips doubles exactly
@@ -77,7 +78,8 @@ class SimulateTest(unittest.TestCase):
                 rows = list(csv.reader(f))
         data = np.array(rows[1:], dtype=float)
         self.assertEqual(traj["t"].shape[0], 101)
-        np.testing.assert_array_equal(data[:, rows[0].index("theta1")], traj["theta"][:, 0])
+        names = [c.split(" [")[0] for c in rows[0]]
+        np.testing.assert_array_equal(data[:, names.index("theta1")], traj["theta"][:, 0])
         # and the config really applied: α = 2e7 is not the default run
         default, _ = ermcsi.simulate(scenario="paper-strict", controller="type1", duration=0.1)
         self.assertFalse(np.array_equal(default["theta"], traj["theta"]))

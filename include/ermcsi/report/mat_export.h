@@ -7,19 +7,10 @@
 
 #include "ermcsi/core/mat_file.h"
 #include "ermcsi/design/compensator.h"
+#include "ermcsi/report/simulation_report.h"
 #include "ermcsi/sim/simulator.h"
 
 namespace ermcsi {
-
-/// One column of the trajectory table: its CSV header name and its unit ("s", "rad", "rad/s",
-/// "N m", "N m/rad").
-struct TrajectoryColumn {
-  std::string name, unit;
-};
-
-/// The columns of simulation_csv, in its order: t [s], r_j, theta_bar_j, theta_j [rad],
-/// dtheta_j [rad/s], u_cmd_j, u_j [N m] (commanded and applied torque), KF_i_j [N m/rad].
-std::vector<TrajectoryColumn> trajectory_columns(const Trajectory& trajectory);
 
 /// The variables of `simulate --mat`: `trajectory` (samples x columns, double, the CSV's
 /// numbers), `columns` and `units` (1 x columns cell arrays of char: the CSV header and the unit

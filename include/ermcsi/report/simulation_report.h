@@ -28,9 +28,12 @@ struct TrajectoryColumn {
                      ///< N m per unit of the signal they multiply, which depends on the controller)
 };
 
-/// The columns of simulation_csv, in order: t, r1.., theta_bar1.., theta1.., dtheta1.., u_cmd1..,
-/// u1.., KF_1_1, KF_1_2, … (row-major).
-std::vector<TrajectoryColumn> simulation_columns(const SimulationResult& result);
+/// The columns of simulation_csv (and of `simulate --mat`), in order: t, r1.., theta_bar1..,
+/// theta1.., dtheta1.., u_cmd1.., u1.., KF_1_1, KF_1_2, … (row-major).
+std::vector<TrajectoryColumn> trajectory_columns(const Trajectory& trajectory);
+inline std::vector<TrajectoryColumn> simulation_columns(const SimulationResult& result) {
+  return trajectory_columns(result.trajectory);
+}
 
 /// The trajectory as CSV: one header line naming every column with its unit in brackets,
 /// "t [s],r1 [rad],...,theta1 [rad],...,dtheta1 [rad/s],...,u1 [N m],...,KF_1_1 [gain]", then one
