@@ -38,6 +38,11 @@ run ermcsi-tune run
 # Type 2 beside type 1: its G_P is never OSP (filters.md), so it is tuned with the waiver, flagged.
 run ermcsi-tune run --controller type2 --waive-osp --no-pid-baseline --max-evals 60 \
   --report reports/paper/tuning-type2.md
+# Robustness: 32 samples of payload, link masses, torque limits and noise seed, 3 controllers on
+# the same samples (96 simulations, about 75 s of CPU per core on 2 cores).
+run ermcsi-tune campaign --scenario paper-noise --controller type1,type2,pid --samples 32 \
+  --threads "$(nproc)" --require iae=2.5 --require max_sink_theta1=0.2 \
+  --report reports/paper/robustness.md
 # The shipped robots (robots/*.urdf): design, filter verdicts as above, and the closed loop.
 for urdf in robots/*.urdf; do
   name=$(basename "$urdf" .urdf)

@@ -14,8 +14,12 @@ namespace ermcsi {
 
 namespace {
 
-std::vector<double> completed_values(const CampaignResult& r, int k, int metric) {
+// The sorted values of a metric over controller k's completed samples; none when the metric does
+// not apply to the controller (the gain metrics of PID).
+std::vector<double> completed_values(const CampaignSpec& spec, const CampaignResult& r, int k,
+                                     int metric) {
   std::vector<double> x;
+  if (!sample_metric_applies(metric, spec.controllers[k].nominal.controller.kind)) return x;
   for (const SampleRecord& s : r.records)
     if (s.controller == k && s.termination == Termination::kCompleted) x.push_back(s.metrics[metric]);
   std::sort(x.begin(), x.end());
@@ -35,7 +39,7 @@ std::pair<double, double> pooled_range(const CampaignSpec& spec, const CampaignR
                                        int metric, size_t* n) {
   double lo = INFINITY, hi = -INFINITY;
   for (size_t k = 0; k < spec.controllers.size(); ++k) {
-    const auto x = completed_values(r, static_cast<int>(k), metric);
+    const auto x = completed_values(spec, r, static_cast<int>(k), metric);
     if (x.empty()) continue;
     lo = std::min(lo, x.front());
     hi = std::max(hi, x.back());
@@ -44,7 +48,7 @@ std::pair<double, double> pooled_range(const CampaignSpec& spec, const CampaignR
   return {lo, hi};
 }
 
-// Histogram with a common bin grid (Sturges' rule on the pooled samples), as staircases.
+// Histogram with a common bin grid over the pooled samples, as staircases.
 Plot histogram(const CampaignSpec& spec, const CampaignResult& r, int metric) {
   Plot p;
   p.title = "Histogram of " + sample_metric_names()[metric];
@@ -57,10 +61,13 @@ Plot histogram(const CampaignSpec& spec, const CampaignResult& r, int metric) {
   // Heavy tails (a few samples far out) get logarithmic bins, or everything sits in one bin.
   p.log_x = heavy_tailed(lo, hi);
   const auto scale = [&](double v) { return p.log_x ? std::log(v) : v; };
-  const int bins = static_cast<int>(std::ceil(std::log2(static_cast<double>(n)))) + 1;
+  // Sturges' rule, but at least 2 sqrt(n) bins (Sturges is coarse for skewed samples), at most 40.
+  const double nn = static_cast<double>(n);
+  const int bins = std::min(40, static_cast<int>(std::max(std::ceil(std::log2(nn)) + 1,
+                                                          std::ceil(2.0 * std::sqrt(nn)))));
   const double a = scale(lo), w = (scale(hi) - a) / bins;
   for (size_t k = 0; k < spec.controllers.size(); ++k) {
-    const auto x = completed_values(r, static_cast<int>(k), metric);
+    const auto x = completed_values(spec, r, static_cast<int>(k), metric);
     if (x.empty()) continue;
     std::vector<double> count(bins, 0.0);
     for (double v : x) count[std::clamp(static_cast<int>((scale(v) - a) / w), 0, bins - 1)] += 1.0;
@@ -88,7 +95,7 @@ Plot ecdf(const CampaignSpec& spec, const CampaignResult& r, int metric) {
   const auto [lo, hi] = pooled_range(spec, r, metric, &n);
   p.log_x = n > 0 && heavy_tailed(lo, hi);
   for (size_t k = 0; k < spec.controllers.size(); ++k) {
-    const auto x = completed_values(r, static_cast<int>(k), metric);
+    const auto x = completed_values(spec, r, static_cast<int>(k), metric);
     if (x.empty()) continue;
     PlotSeries s;
     s.label = spec.controllers[k].name;
@@ -172,7 +179,7 @@ std::vector<ReportFile> campaign_report_files(const CampaignSpec& spec, const Ca
   const std::string stem = (base.parent_path() / base.stem()).string();
   const ControllerKind kind = nominal.controller.kind;
   for (int i = 0; i < static_cast<int>(sample_metric_names().size()); ++i) {
-    const auto x0 = completed_values(r, 0, i);
+    const auto x0 = completed_values(spec, r, 0, i);
     if (!sample_metric_applies(i, kind) || x0.empty() || x0.front() == x0.back()) continue;
     for (const char* which : {"hist", "ecdf"}) {
       const std::string file = fmt::format("{}-{}-{}.svg", stem, sample_metric_names()[i], which);

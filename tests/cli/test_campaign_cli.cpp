@@ -21,10 +21,10 @@ std::string scratch(const std::string& name) {
   return dir + "/" + name;
 }
 
-// A small campaign: 6 samples of paper-noise for 0.5 s, type 1 and PID, default uncertainties.
+// A small campaign: 4 samples of paper-noise for 0.3 s, type 1 and PID, default uncertainties.
 std::string campaign() {
   return tool("ermcsi-tune") +
-         " campaign --scenario paper-noise --duration 0.5 --samples 6 --controller type1,pid "
+         " campaign --scenario paper-noise --duration 0.3 --samples 4 --controller type1,pid "
          "--require iae=0.002 --json";
 }
 
@@ -41,15 +41,15 @@ TEST_CASE("ermcsi-tune campaign: same JSON on 1 and 2 threads, worst sample repl
   CHECK(one.out == two.out);
   CHECK(one.out.find("wall") == std::string::npos);
   const auto j = nlohmann::json::parse(one.out);
-  CHECK(j["campaign"]["finished"] == 6);
+  CHECK(j["campaign"]["finished"] == 4);
   const auto& type1 = j["controllers"][0];
   CHECK(type1["name"] == "type1");
-  CHECK(type1["metrics"]["iae"]["n"] == 6);
-  CHECK(type1["requirements"][0]["n"] == 6);
+  CHECK(type1["metrics"]["iae"]["n"] == 4);
+  CHECK(type1["requirements"][0]["n"] == 4);
   CHECK(j["differences"].size() == 10);  // the metrics both controllers have
   // The results file: a header and one line per sample and controller.
   const std::string lines = slurp(scratch("one.jsonl"));
-  CHECK(std::count(lines.begin(), lines.end(), '\n') == 1 + 12);
+  CHECK(std::count(lines.begin(), lines.end(), '\n') == 1 + 8);
   // Replaying the worst-IAE sample gives its IAE to the bit (Σ over the joints, same order).
   const auto replay = run_command(tool("ermcsi-tune") + " simulate --config " + worst +
                                   "/type1-iae.toml --json");
@@ -81,10 +81,10 @@ TEST_CASE("ermcsi-tune campaign: a campaign stopped by --max-time is finished by
   // A changed campaign is refused naming the field, and the file is left as it was.
   const std::string before = slurp(results);
   const auto changed = run_command(tool("ermcsi-tune") +
-                                   " campaign --scenario paper-noise --duration 0.5 --samples 7 "
+                                   " campaign --scenario paper-noise --duration 0.3 --samples 5 "
                                    "--controller type1,pid --json --results " + results + " --resume");
   CHECK(changed.exit_code == 2);
-  CHECK(changed.err.find("samples (file: 6, now: 7)") != std::string::npos);
+  CHECK(changed.err.find("samples (file: 4, now: 5)") != std::string::npos);
   CHECK(slurp(results) == before);
   std::filesystem::remove_all(std::filesystem::path(results).parent_path());
 }

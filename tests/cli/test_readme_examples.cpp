@@ -24,7 +24,9 @@ TEST_CASE("every TOML example of the README runs", "[cli][readme][long]") {
     const auto path = dir / ("example" + std::to_string(n) + ".toml");
     std::ofstream(path) << text;
     std::string command;
-    if (text.find("[design]") != std::string::npos)
+    if (text.find("\n[campaign]") != std::string::npos)
+      command = tool("ermcsi-tune") + " campaign --samples 2 --duration 0.3 --config " + path.string();
+    else if (text.find("[design]") != std::string::npos)
       command = tool("ermcsi-design") + " synthesize --config " + path.string();
     else if (text.find("[tune]") != std::string::npos)
       command = tool("ermcsi-tune") + " run --config " + path.string() +

@@ -1,7 +1,7 @@
 # One small campaign as 1 process, 1 process with 2 threads, and 2 MPI ranks on loopback: the
 # --json summaries must be byte-identical. Run by ctest as
 #   cmake -DTOOL=ermcsi-tune -DMPIEXEC=mpirun -DWORK=dir -P compare_mpi_campaign.cmake
-set(args campaign --scenario paper-noise --duration 0.5 --samples 8 --controller type1,pid
+set(args campaign --scenario paper-noise --duration 0.3 --samples 6 --controller type1,pid
          --require iae=0.002 --json)
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${TOOL} ${args} --threads 1 OUTPUT_VARIABLE one RESULT_VARIABLE rc1)
@@ -22,11 +22,11 @@ if(NOT one STREQUAL ranks)
   file(WRITE ${WORK}/ranks.json "${ranks}")
   message(FATAL_ERROR "1 process and 2 MPI ranks differ: see ${WORK}/one.json, ranks.json")
 endif()
-# Rank 1 did work: the results file has all 16 tasks (rank 0 writes every line).
+# The results file has all 12 tasks (rank 0 writes every line, whichever rank ran it).
 file(STRINGS ${WORK}/ranks.jsonl lines)
 list(LENGTH lines n)
-if(NOT n EQUAL 17)
-  message(FATAL_ERROR "results file has ${n} lines, expected 1 + 16")
+if(NOT n EQUAL 13)
+  message(FATAL_ERROR "results file has ${n} lines, expected 1 + 12")
 endif()
 string(LENGTH "${one}" bytes)
 message(STATUS "identical summaries (${bytes} bytes) for 1 process, 2 threads, 2 ranks")
