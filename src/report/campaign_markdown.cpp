@@ -176,7 +176,7 @@ std::vector<ReportFile> campaign_report_files(const CampaignSpec& spec, const Ca
         "## Distributions\n\n";
   std::vector<ReportFile> files;
   const std::filesystem::path base(path);
-  const std::string stem = (base.parent_path() / base.stem()).string();
+  const std::string stem = (base.parent_path() / "figures" / base.stem()).string();
   const ControllerKind kind = nominal.controller.kind;
   for (int i = 0; i < static_cast<int>(sample_metric_names().size()); ++i) {
     const auto x0 = completed_values(spec, r, 0, i);

@@ -74,7 +74,7 @@ TEST_CASE("campaign Markdown: tables and one histogram and ECDF per varying metr
   CHECK(files.back().path == "/tmp/x/robustness.md");
   CHECK(md.find("wall time 123 s") != std::string::npos);
   CHECK(md.find("| iae <= 0.5 | 11 of 20 |") != std::string::npos);
-  CHECK(md.find("![iae ecdf](robustness-iae-ecdf.svg)") != std::string::npos);
+  CHECK(md.find("![iae ecdf](figures/robustness-iae-ecdf.svg)") != std::string::npos);  // beside the others
   for (const ReportFile& f : files) {
     if (f.path.find("kf_norm_max") == std::string::npos) continue;
     CHECK(f.content.find(">type1<") != std::string::npos);  // legend entries
