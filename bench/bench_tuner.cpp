@@ -2,14 +2,15 @@
 // (full-length paper-normal nominal and 1.5 kg, paper-strict, paper-strict-slow) at 1 and 2
 // threads. Two shapes:
 //   - one candidate at a time (its tasks on the pool, longest first): the NLopt stages;
-//   - a type-1 and a PID candidate at the same time from two callers sharing the pool: the
-//     default run, which tunes the PID baseline beside the main controller.
-// On a 2-core machine the second shape is the one that must reach >= 1.8x at 2 threads.
+//   - two candidates at the same time from two callers sharing the pool: the default run, which
+//     tunes the PID baseline beside the main controller. Both are type-1 candidates (the paper's
+//     d and the tuned d = 1.25): the PID's start gains let the arm fall over on paper-strict, one
+//     simulation far longer than the rest, which would measure that run rather than the pool.
+// The whole default run (`ermcsi-tune run --threads 1|2`) is the figure the README quotes.
 #include <benchmark/benchmark.h>
 
 #include <thread>
 
-#include "ermcsi/tune/pid_defaults.h"
 #include "ermcsi/tune/tuning_problem.h"
 
 namespace {
@@ -17,15 +18,17 @@ namespace {
 using namespace ermcsi;
 
 const TuningObjective& objective(ControllerKind kind) {
-  static const auto type1 = *TuningObjective::create(TuningProblem::paper_default(ControllerKind::kType1), 2);
-  static const auto pid = *TuningObjective::create(TuningProblem::paper_default(ControllerKind::kPid), 2);
-  return kind == ControllerKind::kPid ? *pid : *type1;
+  static const auto type1 = *TuningObjective::create(TuningProblem::paper_default(kind), 2);
+  return *type1;
 }
 
-/// All tasks of the candidate at the start point, as the optimiser's evaluator runs them.
-double evaluate(const TuningObjective& obj, ThreadPool& pool) {
+/// All tasks of the candidate at the start point (with d moved to `d` when > 0), as the
+/// optimiser's evaluator runs them.
+double evaluate(const TuningObjective& obj, ThreadPool& pool, double d = 0.0) {
+  ControllerSpec spec = obj.spec_for(obj.space().start());
+  if (d > 0) spec.d = d;
   double cost = 0;
-  obj.evaluate_spec(obj.spec_for(obj.space().start()), pool, &cost);
+  obj.evaluate_spec(spec, pool, &cost);
   return cost;
 }
 
@@ -40,17 +43,16 @@ BENCHMARK(BM_OneCandidate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRe
 
 void BM_TwoCandidatesSharedPool(benchmark::State& state) {
   const TuningObjective& t1 = objective(ControllerKind::kType1);
-  const TuningObjective& pid = objective(ControllerKind::kPid);
   const int threads = static_cast<int>(state.range(0));
   ThreadPool pool(threads);
   for (auto _ : state) {
     if (threads > 1) {
-      std::thread other([&] { benchmark::DoNotOptimize(evaluate(pid, pool)); });
+      std::thread other([&] { benchmark::DoNotOptimize(evaluate(t1, pool, 1.25)); });
       benchmark::DoNotOptimize(evaluate(t1, pool));
       other.join();
     } else {
       benchmark::DoNotOptimize(evaluate(t1, pool));
-      benchmark::DoNotOptimize(evaluate(pid, pool));
+      benchmark::DoNotOptimize(evaluate(t1, pool, 1.25));
     }
   }
   state.counters["evals_per_s"] = benchmark::Counter(2.0 * static_cast<double>(state.iterations()),
