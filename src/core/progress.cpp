@@ -16,6 +16,17 @@ std::string format_duration(double seconds) {
   return fmt::format("{}s", s);
 }
 
+namespace {
+/// Draws `line` over the previous one (blank-padded to its width) and remembers the width.
+void redraw(std::string line, std::size_t* last_width) {
+  const std::size_t width = line.size();
+  if (width < *last_width) line.append(*last_width - width, ' ');
+  *last_width = width;
+  std::fprintf(stderr, "\r%s", line.c_str());
+  std::fflush(stderr);
+}
+}  // namespace
+
 ProgressLine::ProgressLine(bool enabled, double min_interval)
     : enabled_(enabled), min_interval_(min_interval) {}
 ProgressLine::ProgressLine() : ProgressLine(isatty(STDERR_FILENO) == 1) {}
@@ -45,12 +56,7 @@ void ProgressLine::update(const std::string& label, long done, long total,
   const long progressed = done - start_done_;
   const double eta = progressed > 0 ? elapsed / progressed * static_cast<double>(total - done)
                                     : -1.0;
-  std::string line = compose(label, done, total, extra, eta);
-  const std::size_t width = line.size();
-  if (width < last_width_) line.append(last_width_ - width, ' ');
-  last_width_ = width;
-  std::fprintf(stderr, "\r%s", line.c_str());
-  std::fflush(stderr);
+  redraw(compose(label, done, total, extra, eta), &last_width_);
   drawn_ = true;
 }
 
@@ -103,12 +109,7 @@ void ProgressBoard::draw_locked(bool force) {
   const auto now = std::chrono::steady_clock::now();
   if (!force && std::chrono::duration<double>(now - last_).count() < min_interval_) return;
   last_ = now;
-  std::string line = compose(std::chrono::duration<double>(now - start_).count());
-  const std::size_t width = line.size();
-  if (width < last_width_) line.append(last_width_ - width, ' ');
-  last_width_ = width;
-  std::fprintf(stderr, "\r%s", line.c_str());
-  std::fflush(stderr);
+  redraw(compose(std::chrono::duration<double>(now - start_).count()), &last_width_);
   drawn_ = true;
 }
 
