@@ -174,6 +174,35 @@ Status read_cost(const TableReader& t, CostWeights* w) {
   return Status::Ok();
 }
 
+/// A validation error of the loaded problem placed at its value in the file: the library's field
+/// names ("requirements[2].joint", "scenarios[1].duration", "d.lower", "max_evals") are mapped
+/// to the TOML keys under [tune] ("requirement[2].joint", "scenario[1].duration",
+/// "parameter[k].lower", "optimizer.max_evals"); otherwise the error is prefixed by the file.
+Error locate_tuning_error(const Error& e, const std::optional<TableReader>& tune,
+                          const std::string& path, const std::vector<std::string>& params) {
+  const Error unlocated{e.code, path + ": " + e.message};
+  if (!tune) return unlocated;
+  std::string m = e.message;
+  const auto swap_prefix = [&](const std::string& from, const std::string& to) {
+    if (m.rfind(from, 0) == 0) m = to + m.substr(from.size());
+  };
+  swap_prefix("requirements[", "requirement[");
+  swap_prefix("scenarios[", "scenario[");
+  std::string named;  // a parameter is named by its name in the library's message: keep it
+  for (std::size_t i = 0; i < params.size() && named.empty(); ++i)
+    if (m.rfind(params[i] + ".", 0) == 0) {
+      named = m.substr(0, m.find(':'));
+      swap_prefix(params[i] + ".", fmt::format("parameter[{}].", i + 1));
+    }
+  for (const char* key : {"max_evals", "global_fraction", "local_fraction", "max_time", "threads",
+                          "local_xtol", "local_initial_step", "refine_step",
+                          "refine_max_iterations"})
+    swap_prefix(std::string(key) + ":", std::string("optimizer.") + key + ":");
+  const Error located = tune->locate(Error{e.code, m});
+  if (located.message == m) return unlocated;
+  return named.empty() ? located : Error{e.code, located.message + " (" + named + ")"};
+}
+
 }  // namespace
 
 Expected<TuningConfig> load_tuning_config(const std::string& path) {
@@ -181,6 +210,7 @@ Expected<TuningConfig> load_tuning_config(const std::string& path) {
   if (!doc) return doc.error();
   TableReader root(*doc);
   std::optional<TableReader> tune;
+  std::vector<std::string> param_names;  ///< of [[tune.parameter]], in file order
   ERMCSI_RETURN_IF_ERROR(root.get_table("tune", &tune));
   TuningConfig c = default_tuning_config();
   if (tune) {
@@ -223,6 +253,10 @@ Expected<TuningConfig> load_tuning_config(const std::string& path) {
     }
     std::vector<TableReader> params;
     ERMCSI_RETURN_IF_ERROR(t.get_table_array("parameter", &params));
+    for (const auto& p : params) {
+      std::string name;
+      if (p.get_string("name", &name).ok()) param_names.push_back(name);
+    }
     if (!params.empty()) {
       c.problem.parameters.clear();
       for (const auto& p : params) {
@@ -277,9 +311,9 @@ Expected<TuningConfig> load_tuning_config(const std::string& path) {
   }
   ERMCSI_RETURN_IF_ERROR(root.finish());
   const Status st = c.problem.Validate();
-  if (!st.ok()) return Error{st.code(), path + ": " + st.message()};
+  if (!st.ok()) return locate_tuning_error(st.error(), tune, path, param_names);
   const Status so = c.run.Validate();
-  if (!so.ok()) return Error{so.code(), path + ": " + so.message()};
+  if (!so.ok()) return locate_tuning_error(so.error(), tune, path, param_names);
   return c;
 }
 
