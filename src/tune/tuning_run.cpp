@@ -90,8 +90,10 @@ constexpr double kOptimisationShare = 0.7;
 
 /// Tunes `problem` on `pool`, then evaluates the paper and tuned points per variant and
 /// profiles the tuned point; each phase after the optimisation is skipped past the deadline.
+/// `objective_out`, when given, receives the objective (its reference runs serve the validation).
 Expected<TunedController> tune_one(const TuningProblem& problem, const TuningRunOptions& run,
-                                   OptimizerOptions opt, ThreadPool& pool) {
+                                   OptimizerOptions opt, ThreadPool& pool,
+                                   std::shared_ptr<TuningObjective>* objective_out = nullptr) {
   const std::string label = to_string(problem.controller);
   opt.progress_label = label;
   const auto deadline = deadline_of(opt);
@@ -99,6 +101,7 @@ Expected<TunedController> tune_one(const TuningProblem& problem, const TuningRun
   show(run, label, "reference runs");
   auto objective = TuningObjective::create(problem, pool);
   if (!objective) return objective.error();
+  if (objective_out) *objective_out = *objective;
   const TuningObjective& obj = **objective;
   opt.fingerprint = problem_fingerprint(problem);
   auto result = optimize(obj.space(), obj, opt, &pool);
@@ -367,7 +370,8 @@ void run_step_responses(const TuningProblem& problem, const TuningRunOptions& op
 /// Tunes the main controller and (optionally) the PID baseline, at the same time when the
 /// pool has threads to share.
 Status tune_controllers(const TuningProblem& problem, const TuningRunOptions& options,
-                        ThreadPool& pool, TuningRunResult* out) {
+                        ThreadPool& pool, TuningRunResult* out,
+                        std::shared_ptr<TuningObjective>* main_objective) {
   const bool want_pid = options.pid_baseline && problem.controller != ControllerKind::kPid;
   TuningProblem pid = problem;
   OptimizerOptions po = options.optimizer;
@@ -382,11 +386,11 @@ Status tune_controllers(const TuningProblem& problem, const TuningRunOptions& op
   };
   if (want_pid && pool.threads() > 1) {
     std::thread t(run_pid);
-    main = tune_one(problem, options, options.optimizer, pool);
+    main = tune_one(problem, options, options.optimizer, pool, main_objective);
     show(options, to_string(problem.controller), "done");
     t.join();
   } else {
-    main = tune_one(problem, options, options.optimizer, pool);
+    main = tune_one(problem, options, options.optimizer, pool, main_objective);
     if (want_pid && main && !interrupt_requested()) run_pid();
   }
   if (!main) return main.error();
@@ -422,7 +426,8 @@ Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningR
         "OSP condition WAIVED (--waive-osp): the stability Proposition of section III-D does not "
         "cover these results");
   ThreadPool pool(run.optimizer.threads);
-  ERMCSI_RETURN_IF_ERROR(tune_controllers(problem, run, pool, &out));
+  std::shared_ptr<TuningObjective> objective;
+  ERMCSI_RETURN_IF_ERROR(tune_controllers(problem, run, pool, &out, &objective));
   out.partial = out.main.optimization.partial || (out.pid && out.pid->optimization.partial) ||
                 interrupt_requested();
   if (out.partial)
@@ -431,15 +436,13 @@ Expected<TuningRunResult> run_tuning(const TuningProblem& problem, const TuningR
   // Held-out validation and step responses (skipped after Ctrl-C: the report says partial).
   if (!interrupt_requested() && (!run.validation.empty() || !run.step_scenarios.empty())) {
     show(run, "validation", "held-out runs");
-    auto objective = TuningObjective::create(problem, pool);
-    if (!objective) return objective.error();
     Specs specs = {{"paper " + to_string(problem.controller), out.main.paper_spec},
                    {"tuned " + to_string(problem.controller), out.main.tuned_spec}};
     if (out.pid) specs.push_back({"tuned pid", out.pid->tuned_spec});
     for (const auto& s : specs) out.validation_labels.push_back(s.first);
-    ERMCSI_RETURN_IF_ERROR(run_validation(problem, run, **objective, specs, pool, &out));
+    ERMCSI_RETURN_IF_ERROR(run_validation(problem, run, *objective, specs, pool, &out));
     show(run, "validation", "step responses");
-    run_step_responses(problem, run, **objective, specs, pool, &out);
+    run_step_responses(problem, run, *objective, specs, pool, &out);
   }
   if (board) board->finish();
   out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
