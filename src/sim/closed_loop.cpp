@@ -100,6 +100,61 @@ ClosedLoopRun::ClosedLoopRun(const ClosedLoopModel& m) : model(&m), dyn_(m.robot
   xm_.assign(MN, 0.0);
   for (std::vector<double>* v : {&r_, &u_, &ua_, &acc_, &acc2_, &q_, &v_, &sat_}) v->assign(M, 0.0);
   M_.resize(m.m, m.m);
+  branch_.assign(M, 0);
+  u_root_.assign(M, 0.0);
+  for (int i = 0; i < m.m; ++i)
+    if (std::isfinite(m.limits[static_cast<size_t>(i)])) root_joint_.push_back(i);
+}
+
+void ClosedLoopRun::lock_saturation(bool on) {
+  locked_ = on;
+  std::fill(branch_.begin(), branch_.end(), 0);
+}
+
+void ClosedLoopRun::sync_saturation(double t, const double* y) {
+  if (!locked_) return;
+  command(t, y, u_root_.data());
+  for (size_t i = 0; i < branch_.size(); ++i) {
+    const double u = u_root_[i], lim = model->limits[i];
+    branch_[i] = u > lim ? 1 : u < -lim ? -1 : 0;
+  }
+}
+
+void ClosedLoopRun::saturation_roots(double t, const double* y, double* g) {
+  command(t, y, u_root_.data());
+  for (size_t k = 0; k < root_joint_.size(); ++k) {
+    const size_t i = static_cast<size_t>(root_joint_[k]);
+    g[2 * k] = u_root_[i] - model->limits[i];
+    g[2 * k + 1] = u_root_[i] + model->limits[i];
+  }
+}
+
+int ClosedLoopRun::apply_saturation_roots(const int* roots_found) {
+  int moved = 0;
+  for (size_t k = 0; k < root_joint_.size(); ++k) {
+    int& b = branch_[static_cast<size_t>(root_joint_[k])];
+    const int before = b;
+    if (roots_found[2 * k] > 0) b = 1;
+    if (roots_found[2 * k] < 0 && b == 1) b = 0;
+    if (roots_found[2 * k + 1] < 0) b = -1;
+    if (roots_found[2 * k + 1] > 0 && b == -1) b = 0;
+    moved += b != before ? 1 : 0;
+  }
+  return moved;
+}
+
+void ClosedLoopRun::resync_saturation(double t, const double* y) {
+  // Under the relay-like saturation of the paper's gains (|u_cmd| up to 1e8 N m), u can sweep
+  // the band [−u_L, u_L] within CVODE's root tolerance: the root of one surface is reported
+  // while u already lies beyond the other. CVODE would never report that second crossing (its
+  // root function starts on the far side), so the branch is set from u here.
+  command(t, y, u_root_.data());
+  for (int j : root_joint_) {
+    const size_t i = static_cast<size_t>(j);
+    const double u = u_root_[i], lim = model->limits[i];
+    if (u > lim && branch_[i] != 1) branch_[i] = 1;
+    else if (u < -lim && branch_[i] != -1) branch_[i] = -1;
+  }
 }
 
 void ClosedLoopRun::begin_segment(double a, double b, const double* y) {
@@ -161,8 +216,7 @@ void ClosedLoopRun::rhs(double t, const double* y, double* ydot) {
   const double* u = holding_ ? held_u_.data() : u_.data();
   for (int i = 0; i < m; ++i) {
     const size_t I = static_cast<size_t>(i);
-    const double lim = model->limits[I];
-    ua_[I] = std::clamp(u[i], -lim, lim);
+    ua_[I] = applied(I, u[i]);
     q_[I] = y[L.theta(i)];
     v_[I] = y[L.dtheta(i)];
   }
@@ -230,9 +284,9 @@ void ClosedLoopRun::jacobian(double t, const double* y, Eigen::Map<Eigen::Matrix
   const double* u = holding_ ? held_u_.data() : u_.data();
   for (int i = 0; i < m; ++i) {
     const size_t I = static_cast<size_t>(i);
-    const double lim = model->limits[I];
-    ua_[I] = std::clamp(u[i], -lim, lim);
-    sat_[I] = (!holding_ && std::abs(u[i]) < lim) ? 1.0 : 0.0;
+    ua_[I] = applied(I, u[i]);
+    const bool linear = locked_ ? branch_[I] == 0 : std::abs(u[i]) < model->limits[I];
+    sat_[I] = (!holding_ && linear) ? 1.0 : 0.0;
     q_[I] = y[L.theta(i)];
     v_[I] = y[L.dtheta(i)];
   }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -60,7 +61,35 @@ class ClosedLoopRun {
   /// Dense ∂f/∂y, ny x ny (column-major map).
   void jacobian(double t, const double* y, Eigen::Map<Eigen::MatrixXd> J);
 
+  /// Saturation events (SimulatorOptions::saturation_events). The applied torque sat(u_i) =
+  /// clamp(u_i, −u_Li, u_Li) has kinks at |u_i| = u_Li; a BDF step across one loses its order,
+  /// and the error made there is what set the tight default rtol. While locked, joint i's
+  /// torque is taken on a fixed branch b_i ∈ {−1, 0, +1} (−u_Li, u_i, +u_Li) whatever u_i is,
+  /// so the right-hand side is smooth inside a segment; the simulator finds the roots of
+  /// saturation_roots() with CVODE, moves the branch there (apply_saturation_roots) and
+  /// restarts. Not in sampled-data mode (u is held, so there is no kink inside a segment).
+  void lock_saturation(bool on);
+  /// Sets every branch from u(t, y): −1 below −u_Li, +1 above u_Li, else 0.
+  void sync_saturation(double t, const double* y);
+  /// 2 per joint with a finite limit: u_i − u_Li and u_i + u_Li.
+  int num_saturation_roots() const { return 2 * static_cast<int>(root_joint_.size()); }
+  void saturation_roots(double t, const double* y, double* g);
+  /// CVODE's root directions (CVodeGetRootInfo): u_i − u_Li rising enters +u_Li, falling leaves
+  /// it; u_i + u_Li falling enters −u_Li, rising leaves it. Returns how many branches moved.
+  int apply_saturation_roots(const int* roots_found);
+  /// After apply_saturation_roots: a branch that u(t, y) puts clearly on the other side of a
+  /// surface (by more than 1e-3 u_Li) is set from u.
+  void resync_saturation(double t, const double* y);
+  /// Branch b_i (0 when unlocked).
+  int saturation_branch(int i) const { return locked_ ? branch_[static_cast<size_t>(i)] : 0; }
+
  private:
+  /// The applied torque of joint i for the command u: the locked branch, or sat(u).
+  double applied(size_t i, double u) const {
+    const double lim = model->limits[i];
+    if (!locked_) return std::clamp(u, -lim, lim);
+    return branch_[i] == 0 ? u : branch_[i] * lim;
+  }
   /// The arm rows of ∂f/∂y at the q_, v_, ua_, sat_ that jacobian() has just set.
   void plant_jacobian(Eigen::Map<Eigen::MatrixXd>& J);
   long noise_k_ = 0;
@@ -72,6 +101,10 @@ class ClosedLoopRun {
   std::vector<double> xm_, r_, u_, ua_, acc_, acc2_, q_, v_, sat_;
   Eigen::MatrixXd M_;
   ControllerJacobian cj_;
+  bool locked_ = false;
+  std::vector<int> branch_;       ///< per joint, −1 / 0 / +1
+  std::vector<int> root_joint_;   ///< joints with a finite torque limit
+  std::vector<double> u_root_;
 };
 
 /// Accumulates the Metrics of issue 4 from accepted steps and grid samples.

@@ -122,6 +122,11 @@ int eigen_jac_fn(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Ve
   return 0;
 }
 
+int root_fn(realtype t, N_Vector y, realtype* g, void* data) {
+  static_cast<ClosedLoopRun*>(data)->saturation_roots(t, N_VGetArrayPointer(y), g);
+  return 0;
+}
+
 // Why the accepted state y at t counts as diverged; empty if it does not.
 std::string divergence(const StateLayout& L, const SimulatorOptions& opt, const double* y,
                        double t) {
@@ -224,6 +229,16 @@ Status integrate(const ClosedLoopModel& model, const SimulatorOptions& opt,
     return invalid_input("jacobian: finite differences need the SUNDIALS dense linear solver");
   }
 
+  const bool events = opt.saturation_events && model.sample_period == 0.0 &&
+                      run.num_saturation_roots() > 0;
+  std::vector<int> roots_found, before(static_cast<size_t>(m));
+  if (events) {
+    run.lock_saturation(true);
+    roots_found.assign(static_cast<size_t>(run.num_saturation_roots()), 0);
+    if (CVodeRootInit(s.cvode, run.num_saturation_roots(), root_fn) != CV_SUCCESS)
+      return numerical_failure("simulator: CVodeRootInit failed: " + s.last_error);
+  }
+
   // Segments between breakpoints: reference edges, noise holds, controller samples.
   std::vector<double> bps = model.breakpoints(opt.sample_rate);
   bps.push_back(T);
@@ -257,6 +272,7 @@ Status integrate(const ClosedLoopModel& model, const SimulatorOptions& opt,
     const double a = t, b = bps[seg];
     if (!(b > a)) continue;
     run.begin_segment(a, b, y);
+    run.sync_saturation(a, y);
     acc.begin_segment(run, a, y);
     if (seg == 0) {
       if (out.next == 0) {
@@ -279,6 +295,7 @@ Status integrate(const ClosedLoopModel& model, const SimulatorOptions& opt,
         break;
       }
       ++total_steps;
+      const bool root = flag == CV_ROOT_RETURN;
       // Grid samples inside the step: interpolated.
       while (out.next < out.count && out.time(out.next) <= t + 1e-12 * std::max(1.0, t)) {
         const double tk = std::min(out.time(out.next), t);
@@ -301,6 +318,22 @@ Status integrate(const ClosedLoopModel& model, const SimulatorOptions& opt,
         break;
       }
       acc.step(run, t, y);
+      if (root && t < b) {
+        // A saturation switch at t (y is y(t), interpolated): CVODE has stepped past it on the
+        // old branch, so restart from t on the new one.
+        CVodeGetRootInfo(s.cvode, roots_found.data());
+        for (int i = 0; i < m; ++i) before[static_cast<size_t>(i)] = run.saturation_branch(i);
+        run.apply_saturation_roots(roots_found.data());
+        run.resync_saturation(t, y);
+        for (int i = 0; i < m; ++i)
+          if (run.saturation_branch(i) != before[static_cast<size_t>(i)])
+            result->saturation_switches.push_back({t, i, run.saturation_branch(i)});
+        ++st.saturation_events;
+        add_segment_stats(s.cvode, &st);
+        if (CVodeReInit(s.cvode, t, s.y) != CV_SUCCESS)
+          return numerical_failure("simulator: CVodeReInit failed: " + s.last_error);
+        CVodeSetStopTime(s.cvode, b);
+      }
       if (total_steps > opt.max_steps) {
         stop(Termination::kStepLimit,
              fmt::format("too slow: {} steps (max_steps) reached at t = {:.9g} s of {} s",
@@ -455,9 +488,10 @@ std::string SimulationResult::FullReport() const {
         metrics.kf_integrator_norm_final, metrics.kf_norm_slope_last_third);
   s += fmt::format(
       "  solver: {} steps, {} RHS evaluations, {} Jacobians, {} linear-solver setups, {} error-test "
-      "and {} nonlinear failures, {} restarts, {:.3f} s wall\n",
+      "and {} nonlinear failures, {} restarts, {} saturation events, {:.3f} s wall\n",
       solver.steps, solver.rhs_evaluations, solver.jacobian_evaluations, solver.linear_setups,
-      solver.error_test_failures, solver.nonlinear_failures, solver.restarts, solver.wall_seconds);
+      solver.error_test_failures, solver.nonlinear_failures, solver.restarts,
+      solver.saturation_events, solver.wall_seconds);
   return s;
 }
 

@@ -11,7 +11,7 @@
 //   [controller] kind, alpha, beta, eps, eps0, gamma, tau, d, kp, ki, kd, anti_windup,
 //                g_p_num, g_p_den, g_f_num, g_f_den (kind = "generalized")
 //   [simulator]  rtol, atol_angle, atol_velocity, atol_error_state, atol_gain, sample_rate,
-//                max_wall_seconds, check_convergence, output_interval
+//                max_wall_seconds, check_convergence, output_interval, saturation_events
 //   [robot]      urdf (path, relative to the file), base, tip, payload, gravity = [x, y, z]
 //   [design]     file (a JSON design of `ermcsi-design synthesize --json`, relative to the file)
 //   [scenario] reference_csv = "file.csv" (t, r1..rm) replaces [[scenario.reference]]

@@ -44,7 +44,10 @@ struct SolverStats {
   long linear_setups = 0;
   long error_test_failures = 0;
   long nonlinear_failures = 0;
-  long restarts = 0;
+  long restarts = 0;  ///< CVodeReInit at breakpoints (reference edges, noise holds, samples)
+  /// Saturation events located and restarted at (SimulatorOptions::saturation_events): the
+  /// times where some |u_i| crossed u_Li. 0 without events.
+  long saturation_events = 0;
   double wall_seconds = 0.0;
 };
 

@@ -48,6 +48,27 @@ struct SimulatorOptions {
   double atol_velocity = 1e-12;   ///< of θ̇ and dθ̄/dt, rad/s, (0, inf)
   double atol_error_state = 1e-15;  ///< of x_FE / x_I / PID integral, rad s, (0, inf)
   double atol_gain = 1e-2;        ///< of the adaptive-gain filter states (gain units), (0, inf)
+  /// Locate the saturation switches |u_i| = u_Li as events (CVODE root finding), restart the
+  /// integrator there and integrate each segment with the torque on a fixed branch (−u_Li, u_i
+  /// or +u_Li), so that no step crosses the kink of sat(·) (the only switching surface of the
+  /// paper's controllers: the noise clip acts on the held noise samples, not on the state, and
+  /// the PID anti-windup switches on the same surface). Continuous-time controllers only (a
+  /// sampled controller holds u, so it has no kink inside a segment; the option is then
+  /// ignored). Off by default, because measured it is not faster at the ≤ 1e-6 rad target
+  /// (bench_saturation_events; errors against a run without events at rtol and atols / 100,
+  /// every paper scenario × type 1, type 2 γ 0.01 / 0.04, PID, 20 s; paper-windup 60 s):
+  ///  - at rtol 1e-12 it saves 0.1–10 % of the steps (157,608 → 151,095 on paper-normal type
+  ///    2) for 36–8,192 events per run, and the root function (one controller evaluation per
+  ///    step) eats that: wall time equal within the load's noise. The step count is set by the
+  ///    stiff gain dynamics at this rtol, not by the kinks.
+  ///  - the error stays ≤ 1e-6 rad except paper-normal type 2 γ 0.04: 1.4e-5 (1.1e-7 without).
+  ///    That run amplifies small timing differences of its relay-like switching (u_cmd sweeps
+  ///    ±u_L within 1e-7 s); at rtol 1e-14 the two methods agree to 1.9e-8 rad.
+  ///  - at rtol 1e-11 it fails on γ 0.04 (1.7e-6 paper-strict, 8.5e-6 paper-normal), so the
+  ///    looser rtol that was the point of the events is not available for every controller.
+  /// Where it does help: loose tolerances on the strict scenarios, e.g. paper-strict-slow at
+  /// rtol 1e-10: type 1 2.9e-4 → 4.2e-8 rad, type 2 6.9e-6 → 7.8e-8 rad (4–10 % fewer steps).
+  bool saturation_events = false;
   JacobianMode jacobian = JacobianMode::kAnalytic;
   LinearSolverKind linear_solver = LinearSolverKind::kSchur;
   /// Controller sample rate, Hz; 0 = continuous-time controller. Sampled-data mode holds the
@@ -103,6 +124,13 @@ enum class Termination {
 };
 std::string to_string(Termination t);  ///< "completed", "diverged", "step limit", "wall-time limit"
 
+/// One saturation switch located as an event (SimulatorOptions::saturation_events).
+struct SaturationSwitch {
+  double t = 0.0;  ///< s
+  int joint = 0;   ///< 0-based
+  int branch = 0;  ///< the torque from t on: −1 at −u_L, 0 linear (u), +1 at +u_L
+};
+
 struct SimulationResult {
   std::string scenario, controller, robot;
   Termination termination = Termination::kCompleted;
@@ -115,6 +143,8 @@ struct SimulationResult {
   /// θ̄ − θ at the residual grid, joint-major: residuals[i * K + k] (K = samples per joint).
   std::vector<double> residuals;
   double final_time = 0.0;
+  /// The located saturation switches in time order (empty without saturation events).
+  std::vector<SaturationSwitch> saturation_switches;
   /// Largest |θ − θ_tight| over the output grid when check_convergence, rad; negative otherwise.
   double convergence_error = -1.0;
   SolverStats convergence_solver;  ///< the tighter run's statistics
