@@ -58,8 +58,40 @@ void run(benchmark::State& state, LinearSolverKind ls, ControllerKind kind, cons
   }
 }
 
+// paper-normal type 2 at the default tolerances with and without saturation events
+// (SimulatorOptions::saturation_events): steps, events, the θ error against converged() and the
+// time, so that the two are compared on the same machine at the same load.
+void run_events(benchmark::State& state, bool events) {
+  SimulatorOptions o;
+  o.saturation_events = events;
+  const Scenario sc = *builtin_scenario("paper-normal");
+  SimulationResult last;
+  double best = 1e300;
+  for (auto _ : state) {
+    auto r = simulate_paper(sc, ControllerSpec::paper(ControllerKind::kType2), o);
+    if (!r.ok()) {
+      state.SkipWithError(r.message().c_str());
+      return;
+    }
+    last = *r;
+    best = std::min(best, r->solver.wall_seconds);
+  }
+  const SimulationResult& c = converged();
+  double e = 0.0;
+  for (size_t k = 0; k < std::min(c.trajectory.t.size(), last.trajectory.t.size()); ++k)
+    e = std::max(e, (c.trajectory.theta[k] - last.trajectory.theta[k]).cwiseAbs().maxCoeff());
+  state.counters["best_s"] = best;
+  state.counters["steps"] = static_cast<double>(last.solver.steps);
+  state.counters["events"] = static_cast<double>(last.solver.saturation_events);
+  state.counters["error_rad"] = e;
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(run_events, type2_normal_events_off, false)
+    ->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(run_events, type2_normal_events_on, true)
+    ->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(run, type2_normal_schur, LinearSolverKind::kSchur, ControllerKind::kType2,
                   "paper-normal")
     ->Unit(benchmark::kMillisecond)->Iterations(3);
