@@ -234,3 +234,89 @@ TEST_CASE("sensitivity perturbation is validated", "[sim][simulator]") {
     CHECK(st.message().find("sensitivity_perturbation") != std::string::npos);
   }
 }
+
+namespace {
+
+SimulatorOptions tighter_without_events(double factor) {
+  SimulatorOptions o;
+  o.saturation_events = false;
+  o.rtol /= factor;
+  o.atol_angle /= factor;
+  o.atol_velocity /= factor;
+  o.atol_error_state /= factor;
+  o.atol_gain /= factor;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("saturation events: paper-strict type 2 (gamma 0.04) with events agrees with a 100x "
+          "tighter run without them", "[sim][simulator][events]") {
+  // The first 2 s hold the joint-1 saturation after the step down at t = 1 s, where the error
+  // of a run that steps across the kink is born (1e-6 rad: the simulator's accuracy target).
+  Scenario sc = short_scenario("paper-strict", 2.0);
+  ControllerSpec spec = ControllerSpec::paper(ControllerKind::kType2);
+  spec.filters.gamma = 0.04;
+  SimulatorOptions on;
+  on.saturation_events = true;
+  auto a = simulate_paper(sc, spec, on);
+  auto ref = simulate_paper(sc, spec, tighter_without_events(100.0));
+  REQUIRE(a.ok());
+  REQUIRE(ref.ok());
+  INFO(a->FullReport() << ref->FullReport());
+  REQUIRE(a->completed());
+  CHECK(a->solver.saturation_events > 0);
+  CHECK(ref->solver.saturation_events == 0);
+  CHECK(max_theta_diff(*a, *ref) < 1e-6);
+}
+
+TEST_CASE("saturation events are located where |u| crosses the limit in a tight run without "
+          "events", "[sim][simulator][events]") {
+  // Each of the first switches after the step down at t = 1 s is bracketed independently: a
+  // run without events at 100x tighter tolerances, stopped at t_s − δ and at t_s + δ, must have
+  // |u_cmd| on either side of u_L there (inside before an entry, beyond it after; the reverse
+  // for an exit), so the located time is within δ = 1e-8 s of the crossing. u_cmd moves by up
+  // to ~4e9 N m/s here (the β = 1e9 gain on x_PE), so u itself is no measure of the timing.
+  Scenario sc = short_scenario("paper-strict", 1.6);
+  ControllerSpec spec = ControllerSpec::paper(ControllerKind::kType2);
+  spec.filters.gamma = 0.04;
+  SimulatorOptions on;
+  on.saturation_events = true;
+  on.record_trajectory = false;
+  auto a = simulate_paper(sc, spec, on);
+  REQUIRE(a.ok());
+  REQUIRE(a->completed());
+  INFO(a->FullReport());
+  const auto& sw = a->saturation_switches;
+  REQUIRE(sw.size() >= 2);
+  const std::vector<double> limits = {20.0, 7.3};
+  const double delta = 1e-8;
+  const auto u_at = [&](double t, int joint) {
+    Scenario cut = sc;
+    cut.duration = t;
+    SimulatorOptions ref = tighter_without_events(100.0);
+    ref.output_interval = t;  // the grid is {0, t}
+    auto r = simulate_paper(cut, spec, ref);
+    REQUIRE(r.ok());
+    REQUIRE(r->completed());
+    REQUIRE(r->trajectory.t.size() == 2);
+    return r->trajectory.u_cmd.back()(joint);
+  };
+  int checked = 0;
+  for (const SaturationSwitch& s : sw) {
+    if (s.t < 1.0 || checked >= 3) continue;
+    ++checked;
+    const double lim = limits[static_cast<size_t>(s.joint)];
+    const double before = u_at(s.t - delta, s.joint), after = u_at(s.t + delta, s.joint);
+    INFO("switch at t = " << s.t << " s, joint " << s.joint + 1 << " to branch " << s.branch
+                          << ": u_cmd(t - 1e-8) = " << before << ", u_cmd(t + 1e-8) = " << after);
+    if (s.branch == 0) {
+      CHECK(std::abs(before) > lim);
+      CHECK(std::abs(after) < lim);
+    } else {
+      CHECK(s.branch * before < lim);
+      CHECK(s.branch * after > lim);
+    }
+  }
+  CHECK(checked == 3);
+}
