@@ -139,6 +139,7 @@ nlohmann::json simulation_json(const SimulationResult& r) {
                  {"rhs_evaluations", r.solver.rhs_evaluations},
                  {"jacobian_evaluations", r.solver.jacobian_evaluations},
                  {"restarts", r.solver.restarts},
+                 {"saturation_events", r.solver.saturation_events},
                  {"wall_seconds", json_number(r.solver.wall_seconds)}};
   if (r.convergence_error >= 0.0) j["solver"]["convergence_error"] = json_number(r.convergence_error);
   if (r.sensitivity_error >= 0.0) j["solver"]["sensitivity_error"] = json_number(r.sensitivity_error);
