@@ -1,6 +1,8 @@
-// Time per Lyapunov solve (eq. 14): the 4x4 paper case and a 60x60 dense Hurwitz case, with and
-// without the condition estimate's share (the SVD of the n² Kronecker operator for n <= 16, the
-// 1-norm estimator above).
+// Time per Lyapunov solve (eq. 14) at the defaults, checks included (residual in long double,
+// symmetry, the 1-norm condition estimate; one refinement step): the 4x4 paper case and a 60x60
+// dense Hurwitz case, and for comparison the exact condition (SVD of the 16x16 Kronecker
+// operator, LyapunovOptions::kronecker_max_order = 16) and the 60x60 solve without refinement.
+// SciPy's solve_continuous_lyapunov on this machine: 19.3 µs (4x4) and 1.22 ms (60x60).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -26,6 +28,15 @@ void BM_LyapunovPaper4x4(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(ermcsi::solve_lyapunov(A, Q));
 }
 BENCHMARK(BM_LyapunovPaper4x4);
+
+void BM_LyapunovPaper4x4ExactCondition(benchmark::State& state) {
+  auto r = ermcsi::synthesize(ermcsi::DesignOptions::paper());
+  const Eigen::MatrixXd A = r->model.Abar, Q = r->Q;
+  ermcsi::LyapunovOptions o;
+  o.kronecker_max_order = 16;
+  for (auto _ : state) benchmark::DoNotOptimize(ermcsi::solve_lyapunov(A, Q, o));
+}
+BENCHMARK(BM_LyapunovPaper4x4ExactCondition);
 
 void BM_LyapunovDense60(benchmark::State& state) {
   const Eigen::MatrixXd A = dense_hurwitz(60, 42);

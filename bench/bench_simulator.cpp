@@ -1,12 +1,20 @@
-// Speed of the closed-loop simulator (issue 4, "Speed"): the 20 s paper-normal type-2 run at the
-// default tolerances with each linear solver, and its θ error against a converged run (rtol and
-// every atol 100x tighter). Reported as counters: steps, RHS evaluations, error_rad, µs per step,
-// and the speed-up over the 6.0 s (5.6–6.5 s) that SciPy's LSODA needs for the same run.
+// Speed of the closed-loop simulator: the 20 s paper-normal type-2 run at the default tolerances
+// with each linear solver, and its θ error against a converged run (rtol and every atol 100x
+// tighter). Reported as counters: best_s (the solve), steps, RHS evaluations, error_rad, µs per
+// step, and x_lsoda, the speed-up over the 6.1 s that SciPy's LSODA (rtol 1e-10) needed for the
+// same run's solve alone on this machine (6.1–9.2 s measured; the lower end is used). csv_output:
+// the time to format that run's 1 ms trajectory as `simulate --csv` does and write it to a file,
+// also as a fraction of the solve (csv_fraction; the target is <= 0.10).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
+#include "ermcsi/core/file_io.h"
+#include "ermcsi/report/simulation_report.h"
 #include "ermcsi/sim/simulator.h"
 
 namespace {
@@ -28,6 +36,9 @@ const SimulationResult& converged() {
   return r;
 }
 
+constexpr double kLsodaSeconds = 6.1;
+double g_type2_best = 0.0;  // the type-2 Schur solve's best time, for csv_fraction
+
 void run(benchmark::State& state, LinearSolverKind ls, ControllerKind kind, const char* scenario) {
   SimulatorOptions o;
   o.linear_solver = ls;
@@ -45,7 +56,10 @@ void run(benchmark::State& state, LinearSolverKind ls, ControllerKind kind, cons
   }
   state.counters["best_s"] = best;
   state.counters["us_per_step"] = 1e6 * best / static_cast<double>(last.solver.steps);
-  state.counters["x_lsoda"] = 6.0 / best;
+  state.counters["x_lsoda"] = kLsodaSeconds / best;
+  if (kind == ControllerKind::kType2 && ls == LinearSolverKind::kSchur &&
+      std::string(scenario) == "paper-normal")
+    g_type2_best = best;
   state.counters["steps"] = static_cast<double>(last.solver.steps);
   state.counters["rhs_evals"] = static_cast<double>(last.solver.rhs_evaluations);
   state.counters["jac_evals"] = static_cast<double>(last.solver.jacobian_evaluations);
@@ -86,6 +100,35 @@ void run_events(benchmark::State& state, bool events) {
   state.counters["error_rad"] = e;
 }
 
+// Formatting and writing the CSV of the same run (20,001 rows x 21 columns).
+void csv_output(benchmark::State& state) {
+  auto r = simulate_paper(*builtin_scenario("paper-normal"),
+                          ControllerSpec::paper(ControllerKind::kType2), SimulatorOptions{});
+  if (!r.ok()) {
+    state.SkipWithError(r.message().c_str());
+    return;
+  }
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "ermcsi-bench-simulator.csv").string();
+  double best = 1e300;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string csv = simulation_csv(*r);
+    if (!write_file_atomic(path, csv).ok()) {
+      state.SkipWithError("could not write the CSV");
+      return;
+    }
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    bytes = csv.size();
+  }
+  std::remove(path.c_str());
+  state.counters["best_s"] = best;
+  state.counters["rows"] = static_cast<double>(r->trajectory.t.size());
+  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+  if (g_type2_best > 0.0) state.counters["csv_fraction"] = best / g_type2_best;
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(run_events, type2_normal_events_off, false)
@@ -107,5 +150,7 @@ BENCHMARK_CAPTURE(run, type1_normal_schur, LinearSolverKind::kSchur, ControllerK
 BENCHMARK_CAPTURE(run, type2_noise_schur, LinearSolverKind::kSchur, ControllerKind::kType2,
                   "paper-noise")
     ->Unit(benchmark::kMillisecond)->Iterations(1);
+
+BENCHMARK(csv_output)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 BENCHMARK_MAIN();

@@ -25,6 +25,28 @@ if [ -n "$missing" ]; then
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing
 fi
 
+# CVODE at -O2: Debian's libsundials is compiled without optimisation, so the build compiles the
+# CVODE parts it uses from Debian's own source package of the same version (cmake/ermcsiSundials.cmake)
+# when it has been fetched into .deps/. Fetching needs a deb-src entry (added here, mirroring the
+# deb entries) and dpkg-dev; if that fails (no network), the build links the system's libsundials.
+fetch_sundials_source() {
+  ls -d .deps/sundials-[0-9]*/src/cvode >/dev/null 2>&1 && return 0
+  dpkg -s dpkg-dev >/dev/null 2>&1 || DEBIAN_FRONTEND=noninteractive apt-get install -y -qq dpkg-dev
+  if ! apt-get source --print-uris -qq sundials >/dev/null 2>&1; then
+    local src=/etc/apt/sources.list.d/ermcsi-deb-src.sources
+    if [ -f /etc/apt/sources.list.d/debian.sources ]; then
+      sed 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources > "$src"
+    elif [ -f /etc/apt/sources.list ]; then
+      sed -n 's/^deb \(.*\)/deb-src \1/p' /etc/apt/sources.list > /etc/apt/sources.list.d/ermcsi-deb-src.list
+    fi
+    apt-get update -qq
+  fi
+  mkdir -p .deps
+  (cd .deps && apt-get source -qq sundials >/dev/null 2>&1) ||
+    echo "setup: could not fetch Debian's sundials source; linking the system's libsundials" >&2
+}
+fetch_sundials_source
+
 jobs=$(nproc 2>/dev/null || echo 2)
 if [ "$job" = sanitize ]; then
   bash tools/configure-asan.sh

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <tuple>
@@ -34,7 +35,7 @@ struct SimFlags {
   std::string robot, base, tip, design, q0, reference_csv, mat;
   double payload = 0;
   double alpha = 0, beta = 0, eps = 0, eps0 = 0, gamma = 0, tau = 0, d = 0, duration = 0,
-         rtol = 0, sample_rate = 0, max_wall = 0;
+         rtol = 0, sample_rate = 0, max_wall = 0, csv_period = 0;
   unsigned long long seed = 1;
   int threads = 2;
   bool check = false, check_sensitivity = false, json = false, anti_windup = false,
@@ -240,6 +241,23 @@ std::string step_response_text(const nlohmann::json& steps) {
   return out;
 }
 
+// --csv-period: the CSV keeps every k-th recorded sample, so the period must be k output
+// intervals (k = 1, 2, ...); anything else would need interpolation the recording does not do.
+Expected<int> csv_stride(const SimFlags& f, const CLI::App& sub, double output_interval) {
+  if (!sub.count("--csv-period")) return 1;
+  if (f.csv.empty())
+    return invalid_input("--csv-period: needs --csv FILE (it sets that file's sample period)");
+  const double ratio = f.csv_period / output_interval;
+  const double k = std::round(ratio);
+  if (!std::isfinite(f.csv_period) || !(f.csv_period > 0.0) || k < 1.0 || k > 1e9 ||
+      std::abs(ratio - k) > 1e-9 * k)
+    return invalid_input(fmt::format(
+        "--csv-period: {} s is not a positive multiple of the output interval {} s (allowed: "
+        "k × {} s, k = 1, 2, ...)",
+        f.csv_period, output_interval, output_interval));
+  return static_cast<int>(k);
+}
+
 int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& command) {
   if (const Status s = check_mode_flags(sub, sub.count("--paper-report") > 0); !s.ok())
     return cli::report_error(kTool, s.error());
@@ -252,6 +270,8 @@ int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& comm
       return cli::report_error(kTool, s.error());
   }
   if (const Status s = apply_flags(f, sub, &c); !s.ok()) return cli::report_error(kTool, s.error());
+  const Expected<int> stride = csv_stride(f, sub, c.simulator.output_interval);
+  if (!stride) return cli::report_error(kTool, stride.error());
   for (const std::string* p : {&f.csv, &f.report, &f.mat})
     if (!p->empty())
       if (const Status w = check_writable(*p); !w.ok()) return cli::report_error(kTool, w.error());
@@ -267,7 +287,7 @@ int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& comm
     return cli::report_error(kTool, r->outcome().error());
   }
   if (!f.csv.empty())
-    if (const Status s = write_file_atomic(f.csv, simulation_csv(*r)); !s.ok())
+    if (const Status s = write_file_atomic(f.csv, simulation_csv(*r, *stride)); !s.ok())
       return cli::report_error(kTool, s.error());
   if (!f.mat.empty()) {
     auto vars = simulation_mat_variables(*r);
@@ -343,7 +363,11 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
                 "characteristics (stepinfo: rise, settling, overshoot, peak, e_ss) as JSON");
   sub->add_option("--csv", f->csv,
                   "write the 1 ms time series as CSV; the header carries units, "
-                  "\"t [s],r1 [rad],...,u1 [N m],...\"");
+                  "\"t [s],r1 [rad],...,u1 [N m],...\"; values in the shortest form that "
+                  "reads back to the same double");
+  sub->add_option("--csv-period", f->csv_period,
+                  "sample period of the --csv file in s: a positive multiple of the output "
+                  "interval (default: the output interval, 1 ms)");
   sub->add_option("--report", f->report, "write a Markdown report with SVG plots");
   sub->add_option("--mat", f->mat,
                   "write the 1 ms time series to a MATLAB MAT-file (v5): trajectory (the CSV's "

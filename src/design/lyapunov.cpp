@@ -17,114 +17,214 @@ namespace {
 using LMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// Real Schur factors M = U T Uᵀ and the diagonal block structure of T.
-struct SchurFactors {
-  Eigen::MatrixXd U, T;
-  std::vector<int> start, size;
-};
+// The solver is written once for two storage kinds: Eigen::Dynamic (heap, any n) and a fixed
+// upper bound on n (kSmallOrder), whose matrices live on the stack. The small kind makes the
+// 4x4 paper solve allocation-free; both run the same arithmetic in the same order.
+constexpr int kSmallOrder = 8;
 
-Expected<SchurFactors> real_schur(const Eigen::MatrixXd& M) {
-  Eigen::RealSchur<Eigen::MatrixXd> schur(M);
-  if (schur.info() != Eigen::Success)
-    return numerical_failure("Lyapunov solve: the real Schur decomposition did not converge");
-  SchurFactors f{schur.matrixU(), schur.matrixT(), {}, {}};
-  const int n = static_cast<int>(M.rows());
-  // Eigen writes exact zeros below the diagonal between blocks, so a non-zero subdiagonal
-  // entry marks a 2x2 block of a complex pair.
-  for (int i = 0; i < n;) {
-    const int s = (i + 1 < n && f.T(i + 1, i) != 0.0) ? 2 : 1;
-    f.start.push_back(i);
-    f.size.push_back(s);
-    i += s;
+template <int MaxN>
+struct Kernel {
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
+  using LMat = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
+  using Blocks = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, MaxN, 1>;
+
+  // Real Schur factors M = U T Uᵀ, the diagonal block structure of T (start of each 1x1 or
+  // 2x2 block), and the scale of T for the singularity test.
+  Mat U, T;
+  Blocks start;
+  int blocks = 0;
+  double scale = 0.0;
+  Mat Y, Z;  // workspace of solve(): allocated once per solve_lyapunov call, reused
+
+  Status factor(const Eigen::MatrixXd& A) {
+    const Mat Am = A;
+    Eigen::RealSchur<Mat> schur(Am);
+    if (schur.info() != Eigen::Success)
+      return numerical_failure("Lyapunov solve: the real Schur decomposition did not converge");
+    U = schur.matrixU();
+    T = schur.matrixT();
+    const int n = static_cast<int>(A.rows());
+    start.resize(n + 1);
+    blocks = 0;
+    // Eigen writes exact zeros below the diagonal between blocks, so a non-zero subdiagonal
+    // entry marks a 2x2 block of a complex pair.
+    for (int i = 0; i < n; i += (i + 1 < n && T(i + 1, i) != 0.0) ? 2 : 1) start(blocks++) = i;
+    start(blocks) = n;
+    scale = std::max(T.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+    Y.resize(n, n);
+    Z.resize(n, n);
+    return Status::Ok();
   }
-  return f;
-}
 
-// Solves Mᵀ X + X M = F for a general (not necessarily symmetric) F, given the Schur factors of
-// M: with Z = Uᵀ X U it becomes Tᵀ Z + Z T = Uᵀ F U, solved block by block in increasing (k, l)
-// order because Tᵀ is block lower and T block upper triangular.
-Expected<Eigen::MatrixXd> solve_schur(const SchurFactors& f, const Eigen::MatrixXd& F) {
-  const Eigen::MatrixXd& T = f.T;
-  const Eigen::MatrixXd Y = f.U.transpose() * F * f.U;
-  const int n = static_cast<int>(T.rows());
-  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n, n);
-  const double scale = std::max(T.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
-  // Fixed-size scratch (blocks are at most 2x2, systems at most 4x4): no heap traffic in the
-  // O(blocks²) loop.
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
-  using Kron = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
-  using KronVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
-  for (std::size_t bk = 0; bk < f.start.size(); ++bk) {
-    const int k0 = f.start[bk], p = f.size[bk];
-    const Small Tkk = T.block(k0, k0, p, p);
-    for (std::size_t bl = 0; bl < f.start.size(); ++bl) {
-      const int l0 = f.start[bl], q = f.size[bl];
-      const Small Tll = T.block(l0, l0, q, q);
-      Small R = Y.block(k0, l0, p, q);
-      if (k0 > 0) R.noalias() -= T.block(0, k0, k0, p).transpose() * Z.block(0, l0, k0, q);
-      if (l0 > 0) R.noalias() -= Z.block(k0, 0, p, l0) * T.block(0, l0, l0, q);
-      // Tkkᵀ W + W Tll = R as a (pq) x (pq) Kronecker system: vec(TkkᵀW) = (I_q ⊗ Tkkᵀ) vec W,
-      // vec(W Tll) = (Tllᵀ ⊗ I_p) vec W.
-      const int pq = p * q;
-      Kron K = Kron::Zero(pq, pq);
-      for (int c = 0; c < q; ++c) K.block(c * p, c * p, p, p) += Tkk.transpose();
-      for (int r = 0; r < q; ++r)
-        for (int c = 0; c < q; ++c)
-          for (int i = 0; i < p; ++i) K(r * p + i, c * p + i) += Tll(c, r);
-      const Eigen::FullPivLU<Kron> lu(K);
-      const double min_pivot = lu.matrixLU().diagonal().cwiseAbs().minCoeff();
-      if (!(min_pivot > 4.0 * kEps * scale))
-        return numerical_failure(fmt::format(
-            "Lyapunov solve: the operator AᵀX + XA is singular to working precision (an "
-            "eigenvalue pair with λ_i + λ_j ≈ 0, pivot {:.3g} vs ‖T‖ {:.3g})",
-            min_pivot, scale));
-      const KronVec w = lu.solve(Eigen::Map<const KronVec>(R.data(), pq));
-      Z.block(k0, l0, p, q) = Eigen::Map<const Small>(w.data(), p, q);
+  // Tkkᵀ W + W Tll = R (adjoint false) or Tkk W + W Tllᵀ = R (adjoint true) for one p x q block,
+  // p, q <= 2, written into W. 1x1 blocks (real eigenvalues) divide; the others solve the
+  // (pq) x (pq) Kronecker system on the stack: vec(TkkᵀW) = (I_q ⊗ Tkkᵀ) vec W,
+  // vec(W Tll) = (Tllᵀ ⊗ I_p) vec W (and likewise with Tkk, Tllᵀ for the adjoint).
+  Status block_solve(int k0, int p, int l0, int q, const double* R, double* W, bool adjoint) const {
+    if (p == 1 && q == 1) {
+      const double d = T(k0, k0) + T(l0, l0);
+      if (!(std::abs(d) > 4.0 * kEps * scale)) return singular(std::abs(d));
+      W[0] = R[0] / d;
+      return Status::Ok();
     }
+    const int pq = p * q;
+    double K[4][4] = {}, b[4];
+    for (int c = 0; c < q; ++c)
+      for (int i = 0; i < p; ++i)
+        for (int j = 0; j < p; ++j)
+          K[c * p + i][c * p + j] += adjoint ? T(k0 + i, k0 + j) : T(k0 + j, k0 + i);
+    for (int r = 0; r < q; ++r)
+      for (int c = 0; c < q; ++c)
+        for (int i = 0; i < p; ++i)
+          K[r * p + i][c * p + i] += adjoint ? T(l0 + r, l0 + c) : T(l0 + c, l0 + r);
+    for (int i = 0; i < pq; ++i) b[i] = R[i];
+    // Gaussian elimination with partial pivoting on the (at most 4x4) system; the smallest
+    // pivot is the singularity test, as for the 1x1 blocks.
+    double min_pivot = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < pq; ++c) {
+      int piv = c;
+      for (int r = c + 1; r < pq; ++r)
+        if (std::abs(K[r][c]) > std::abs(K[piv][c])) piv = r;
+      if (piv != c) {
+        for (int j = c; j < pq; ++j) std::swap(K[c][j], K[piv][j]);
+        std::swap(b[c], b[piv]);
+      }
+      min_pivot = std::min(min_pivot, std::abs(K[c][c]));
+      if (!(min_pivot > 4.0 * kEps * scale)) return singular(min_pivot);
+      for (int r = c + 1; r < pq; ++r) {
+        const double f = K[r][c] / K[c][c];
+        for (int j = c + 1; j < pq; ++j) K[r][j] -= f * K[c][j];
+        b[r] -= f * b[c];
+      }
+    }
+    for (int i = pq - 1; i >= 0; --i) {
+      double v = b[i];
+      for (int j = i + 1; j < pq; ++j) v -= K[i][j] * W[j];
+      W[i] = v / K[i][i];
+    }
+    return Status::Ok();
   }
-  return Eigen::MatrixXd(f.U * Z * f.U.transpose());
-}
 
-// AᵀP + PA + Q in long double, so that refinement sees the true rounding of P.
-Eigen::MatrixXd residual_long(const Eigen::MatrixXd& A, const Eigen::MatrixXd& P,
-                              const Eigen::MatrixXd& Q) {
-  const LMatrix Al = A.cast<long double>(), Pl = P.cast<long double>();
-  const LMatrix R = Al.transpose() * Pl + Pl * Al + Q.cast<long double>();
-  return R.cast<double>();
-}
-
-double vec_norm1(const Eigen::MatrixXd& X) { return X.cwiseAbs().sum(); }
-
-// Hager/Higham estimate of ‖Ω⁻¹‖₁ for the vec operator Ω(X) = AᵀX + XA (LAPACK DLACON
-// scheme, plus Higham's alternating-sign test vector). Ω⁻ᵀ is Y ↦ solution of AY + YAᵀ = ·,
-// i.e. the same equation for Aᵀ, hence the second Schur factorisation.
-Expected<double> estimate_inverse_norm1(const SchurFactors& fa, const SchurFactors& fat, int n) {
-  const int N = n * n;
-  Eigen::MatrixXd x = Eigen::MatrixXd::Constant(n, n, 1.0 / N);
-  double estimate = 0.0;
-  int last_j = -1;
-  for (int iter = 0; iter < 5; ++iter) {
-    auto y = solve_schur(fa, x);
-    if (!y) return y.error();
-    estimate = std::max(estimate, vec_norm1(*y));
-    const Eigen::MatrixXd xi = y->unaryExpr([](double v) { return v >= 0.0 ? 1.0 : -1.0; });
-    auto z = solve_schur(fat, xi);
-    if (!z) return z.error();
-    Eigen::Index r = 0, c = 0;
-    const double zmax = z->cwiseAbs().maxCoeff(&r, &c);
-    const int j = static_cast<int>(c * n + r);
-    if (iter > 0 && (zmax <= (z->cwiseProduct(x)).sum() || j == last_j)) break;
-    last_j = j;
-    x.setZero();
-    x(r, c) = 1.0;
+  Status singular(double pivot) const {
+    return numerical_failure(fmt::format(
+        "Lyapunov solve: the operator AᵀX + XA is singular to working precision (an "
+        "eigenvalue pair with λ_i + λ_j ≈ 0, pivot {:.3g} vs ‖T‖ {:.3g})",
+        pivot, scale));
   }
-  Eigen::MatrixXd b(n, n);
-  for (int idx = 0; idx < N; ++idx)
-    b(idx % n, idx / n) = (idx % 2 == 0 ? 1.0 : -1.0) * (1.0 + (N > 1 ? double(idx) / (N - 1) : 0.0));
-  auto yb = solve_schur(fa, b);
-  if (!yb) return yb.error();
-  return std::max(estimate, 2.0 * vec_norm1(*yb) / (3.0 * N));
-}
+
+  // In Schur coordinates, Tᵀ Z + Z T = Y for Z (Y is overwritten by Z): block by block in
+  // increasing (k, l) order, because Tᵀ is block lower and T block upper triangular. The two
+  // update sums run sequentially over contiguous columns of T; no allocation.
+  Status triangular(Mat& Yz) const {
+    const int n = static_cast<int>(T.rows());
+    double R[4], W[4];
+    for (int bk = 0; bk < blocks; ++bk) {
+      const int k0 = start(bk), p = start(bk + 1) - k0;
+      for (int bl = 0; bl < blocks; ++bl) {
+        const int l0 = start(bl), q = start(bl + 1) - l0;
+        for (int j = 0; j < q; ++j)
+          for (int i = 0; i < p; ++i) {
+            double r = Yz(k0 + i, l0 + j);
+            const double* t = &T(0, k0 + i);
+            const double* z = &Yz(0, l0 + j);
+            double s = 0.0;
+            for (int a = 0; a < k0; ++a) s = a == 0 ? t[0] * z[0] : s + t[a] * z[a];
+            if (k0 > 0) r -= s;
+            const double* u = &T(0, l0 + j);
+            s = 0.0;
+            for (int b = 0; b < l0; ++b) s = b == 0 ? Yz(k0 + i, 0) * u[0] : s + Yz(k0 + i, b) * u[b];
+            if (l0 > 0) r -= s;
+            R[j * p + i] = r;
+          }
+        ERMCSI_RETURN_IF_ERROR(block_solve(k0, p, l0, q, R, W, false));
+        for (int j = 0; j < q; ++j)
+          for (int i = 0; i < p; ++i) Yz(k0 + i, l0 + j) = W[j * p + i];
+      }
+    }
+    (void)n;
+    return Status::Ok();
+  }
+
+  // The adjoint in Schur coordinates, T W + W Tᵀ = G (G overwritten by W): T is block upper
+  // triangular on the left and Tᵀ block lower on the right, so blocks go in decreasing (k, l).
+  Status triangular_adjoint(Mat& Gw) const {
+    const int n = static_cast<int>(T.rows());
+    double R[4], W[4];
+    for (int bk = blocks - 1; bk >= 0; --bk) {
+      const int k0 = start(bk), p = start(bk + 1) - k0;
+      for (int bl = blocks - 1; bl >= 0; --bl) {
+        const int l0 = start(bl), q = start(bl + 1) - l0;
+        for (int j = 0; j < q; ++j)
+          for (int i = 0; i < p; ++i) {
+            double r = Gw(k0 + i, l0 + j);
+            for (int a = k0 + p; a < n; ++a) r -= T(k0 + i, a) * Gw(a, l0 + j);
+            for (int b = l0 + q; b < n; ++b) r -= Gw(k0 + i, b) * T(l0 + j, b);
+            R[j * p + i] = r;
+          }
+        ERMCSI_RETURN_IF_ERROR(block_solve(k0, p, l0, q, R, W, true));
+        for (int j = 0; j < q; ++j)
+          for (int i = 0; i < p; ++i) Gw(k0 + i, l0 + j) = W[j * p + i];
+      }
+    }
+    return Status::Ok();
+  }
+
+  // Mᵀ X + X M = F for a general F (M = U T Uᵀ): Z = Uᵀ X U solves Tᵀ Z + Z T = Uᵀ F U.
+  Status solve(const Mat& F, Mat* X) {
+    Z.noalias() = U.transpose() * F;
+    Y.noalias() = Z * U;
+    ERMCSI_RETURN_IF_ERROR(triangular(Y));
+    Z.noalias() = U * Y;
+    X->noalias() = Z * U.transpose();
+    return Status::Ok();
+  }
+
+  // AᵀX + XA + Q in long double, so that refinement sees the true rounding of X.
+  static Mat residual_long(const Mat& A, const Mat& X, const Mat& Q) {
+    const LMat Al = A.template cast<long double>(), Xl = X.template cast<long double>();
+    const LMat R = Al.transpose() * Xl + Xl * Al + Q.template cast<long double>();
+    return R.template cast<double>();
+  }
+
+  // The same for a symmetric P: PA = (AᵀP)ᵀ, so one product instead of two.
+  static Mat residual_long_symmetric(const Mat& A, const Mat& P, const Mat& Q) {
+    const LMat S = A.template cast<long double>().transpose() * P.template cast<long double>();
+    const LMat R = S + S.transpose() + Q.template cast<long double>();
+    return R.template cast<double>();
+  }
+
+  // Hager/Higham estimate of ‖Ω_T⁻¹‖₁ for the operator in Schur coordinates, Ω_T(Z) = TᵀZ + ZT
+  // (LAPACK DLACON scheme plus Higham's alternating-sign test vector), as SLICOT SB03QY does:
+  // Ω = (U⊗U) Ω_T (U⊗U)ᵀ has the same singular values, so the 1-norms of Ω⁻¹ and Ω_T⁻¹ are
+  // both within a factor n of ‖Ω⁻¹‖₂ = 1/sep, and no back transformation is needed. Ω_T⁻ᵀ is
+  // the adjoint solve T W + W Tᵀ = ·, with the same factors.
+  Expected<double> estimate_inverse_norm1() {
+    const int n = static_cast<int>(T.rows());
+    const int N = n * n;
+    Mat x = Mat::Constant(n, n, 1.0 / N), y(n, n), z(n, n);
+    double estimate = 0.0;
+    int last_j = -1;
+    for (int iter = 0; iter < 5; ++iter) {
+      y = x;
+      ERMCSI_RETURN_IF_ERROR(triangular(y));
+      estimate = std::max(estimate, y.cwiseAbs().sum());
+      z = y.unaryExpr([](double v) { return v >= 0.0 ? 1.0 : -1.0; });
+      ERMCSI_RETURN_IF_ERROR(triangular_adjoint(z));
+      Eigen::Index r = 0, c = 0;
+      const double zmax = z.cwiseAbs().maxCoeff(&r, &c);
+      const int j = static_cast<int>(c * n + r);
+      if (iter > 0 && (zmax <= (z.cwiseProduct(x)).sum() || j == last_j)) break;
+      last_j = j;
+      x.setZero();
+      x(r, c) = 1.0;
+    }
+    for (int idx = 0; idx < N; ++idx)
+      y(idx % n, idx / n) =
+          (idx % 2 == 0 ? 1.0 : -1.0) * (1.0 + (N > 1 ? double(idx) / (N - 1) : 0.0));
+    ERMCSI_RETURN_IF_ERROR(triangular(y));
+    return std::max(estimate, 2.0 * y.cwiseAbs().sum() / (3.0 * N));
+  }
+};
 
 Eigen::MatrixXd kronecker_operator(const Eigen::MatrixXd& A) {
   const int n = static_cast<int>(A.rows());
@@ -161,44 +261,47 @@ Status LyapunovOptions::Validate() const {
   return Status::Ok();
 }
 
-Expected<LyapunovSolution> solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
-                                          const LyapunovOptions& options) {
-  ERMCSI_RETURN_IF_ERROR(options.Validate());
-  ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
-  const int n = static_cast<int>(A.rows());
-  const Eigen::MatrixXd Qs = 0.5 * (Q + Q.transpose());
+namespace {
 
-  auto fa = real_schur(A);
-  if (!fa) return fa.error();
-  auto X = solve_schur(*fa, -Qs);
-  if (!X) return X.error();
+template <int MaxN>
+Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
+                                             const Eigen::MatrixXd& Q_in,
+                                             const LyapunovOptions& options) {
+  using K = Kernel<MaxN>;
+  using Mat = typename K::Mat;
+  const int n = static_cast<int>(A_in.rows());
+  const Mat A = A_in;
+  const Mat Qs = 0.5 * (Q_in + Q_in.transpose());
+
+  K k;
+  ERMCSI_RETURN_IF_ERROR(k.factor(A_in));
+  Mat X(n, n), dX(n, n);
+  ERMCSI_RETURN_IF_ERROR(k.solve(-Qs, &X));
   LyapunovSolution s;
   for (int step = 0; step < options.refinement_steps; ++step) {
-    auto dX = solve_schur(*fa, -residual_long(A, *X, Qs));
-    if (!dX) return dX.error();
-    *X += *dX;
+    ERMCSI_RETURN_IF_ERROR(k.solve(-K::residual_long(A, X, Qs), &dX));
+    X += dX;
     s.refinement_steps = step + 1;
   }
-  const double xnorm = X->norm();
-  s.symmetry_error = xnorm > 0.0 ? (*X - X->transpose()).norm() / xnorm : 0.0;
-  s.P = 0.5 * (*X + X->transpose());
-  s.residual = residual_long(A, s.P, Qs).norm();
-  const double pnorm = s.P.norm();
+  const double xnorm = X.norm();
+  s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
+  const Mat P = 0.5 * (X + X.transpose());
+  s.P = P;
+  s.residual = K::residual_long_symmetric(A, P, Qs).norm();
+  const double pnorm = P.norm();
   const double denom = 2.0 * A.norm() * pnorm + Qs.norm();
   s.relative_residual = denom > 0.0 ? s.residual / denom : 0.0;
 
   double inverse_norm = 0.0;
   if (n <= options.kronecker_max_order) {
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(kronecker_operator(A));
+    Eigen::BDCSVD<Eigen::MatrixXd> svd(kronecker_operator(A_in));
     const Eigen::VectorXd sv = svd.singularValues();
     s.sep = sv(sv.size() - 1);
     s.kronecker_condition = s.sep > 0.0 ? sv(0) / s.sep : std::numeric_limits<double>::infinity();
     s.condition_method = "kronecker-svd";
     inverse_norm = s.sep > 0.0 ? 1.0 / s.sep : std::numeric_limits<double>::infinity();
   } else {
-    auto fat = real_schur(A.transpose());
-    if (!fat) return fat.error();
-    auto est = estimate_inverse_norm1(*fa, *fat, n);
+    auto est = k.estimate_inverse_norm1();
     if (!est) return est.error();
     inverse_norm = *est;
     s.sep = inverse_norm > 0.0 ? 1.0 / inverse_norm : 0.0;
@@ -206,6 +309,16 @@ Expected<LyapunovSolution> solve_lyapunov(const Eigen::MatrixXd& A, const Eigen:
   }
   s.condition = pnorm > 0.0 ? inverse_norm * denom / pnorm : inverse_norm * 2.0 * A.norm();
   return s;
+}
+
+}  // namespace
+
+Expected<LyapunovSolution> solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
+                                          const LyapunovOptions& options) {
+  ERMCSI_RETURN_IF_ERROR(options.Validate());
+  ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
+  if (A.rows() <= kSmallOrder) return solve_lyapunov_in<kSmallOrder>(A, Q, options);
+  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options);
 }
 
 Status LyapOptions::Validate() const {

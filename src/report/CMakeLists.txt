@@ -15,6 +15,7 @@ ermcsi_stage(report
     tuning_report.cpp
     tuning_report_sections.cpp
     simulation_report.cpp
+    trajectory_csv.cpp
     robot_report.cpp
     campaign_report.cpp
     campaign_markdown.cpp

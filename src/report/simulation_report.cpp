@@ -160,24 +160,6 @@ std::vector<TrajectoryColumn> trajectory_columns(const Trajectory& tr) {
   return columns;
 }
 
-std::string simulation_csv(const SimulationResult& r) {
-  const Trajectory& tr = r.trajectory;
-  const int m = tr.theta.empty() ? 0 : static_cast<int>(tr.theta[0].size());
-  std::string s;
-  for (const TrajectoryColumn& c : simulation_columns(r))
-    s += fmt::format("{}{} [{}]", s.empty() ? "" : ",", c.name, c.unit);
-  s += "\n";
-  for (size_t k = 0; k < tr.t.size(); ++k) {
-    s += fmt::format("{:.17g}", tr.t[k]);
-    for (const auto* v : {&tr.r, &tr.theta_bar, &tr.theta, &tr.dtheta, &tr.u_cmd, &tr.u})
-      for (int j = 0; j < m; ++j) s += fmt::format(",{:.17g}", (*v)[k](j));
-    if (k < tr.kf.size())
-      for (Eigen::Index i = 0; i < tr.kf[k].size(); ++i) s += fmt::format(",{:.17g}", tr.kf[k](i));
-    s += "\n";
-  }
-  return s;
-}
-
 nlohmann::json step_response_json(const std::vector<JointStepResponse>& joints,
                                   const StepInfoOptions& options) {
   const auto opt = [](const std::optional<double>& v) {

@@ -12,5 +12,7 @@ ermcsi_stage(sim
     fast_serial_vector.cpp
     simulator.cpp
     step_info.cpp
-  DEPS ermcsi_robot SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
-       SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared fmt::fmt)
+  DEPS ermcsi_robot ${ERMCSI_SUNDIALS_LIBS} fmt::fmt)
+if(TARGET ermcsi_cvode)  # CVODE compiled from source (cmake/ermcsiSundials.cmake)
+  target_sources(ermcsi_sim PRIVATE $<TARGET_OBJECTS:ermcsi_cvode>)
+endif()

@@ -17,10 +17,13 @@ struct LyapunovOptions {
   /// correction solved with the same Schur factors. One step brings well-conditioned problems
   /// to ~1 ulp relative accuracy.
   int refinement_steps = 1;
-  /// Largest order n for which the condition is computed exactly from the SVD of the n² x n²
-  /// Kronecker operator, [0, 40]; above it, Hager/Higham 1-norm estimation is used (as SLICOT
-  /// SB03QD does via DLACN2).
-  int kronecker_max_order = 16;
+  /// Largest order n for which sep and the condition are computed exactly from the SVD of the
+  /// n² x n² Kronecker operator, [0, 40]; above it they are estimated from a Hager/Higham
+  /// 1-norm estimate of the inverse operator in Schur coordinates (as SLICOT SB03QD/SB03QY do
+  /// via DLACN2), a few triangular solves with the factors already computed. Default 2: exact
+  /// only where the SVD is 4x4 and cheap; the SVD costs O(n⁶) (at n = 4, 16x16, about 3x the
+  /// whole solve). lyap() (LyapOptions) asks for 16 by default, for its rigorous error bound.
+  int kronecker_max_order = 2;
 
   Status Validate() const;
 };
@@ -53,7 +56,13 @@ Expected<LyapunovSolution> solve_lyapunov(const Eigen::MatrixXd& A, const Eigen:
 
 /// Options of lyap.
 struct LyapOptions {
-  LyapunovOptions solver;
+  /// Solver settings; unlike LyapunovOptions' own default, the condition is computed exactly
+  /// (Kronecker SVD) up to n = 16, so that the forward-error bound is rigorous there.
+  LyapunovOptions solver = [] {
+    LyapunovOptions o;
+    o.kronecker_max_order = 16;
+    return o;
+  }();
   /// Pass threshold of the relative residual ‖AᵀP + PA + Q‖_F / (2‖A‖_F‖P‖_F + ‖Q‖_F),
   /// (0, 1e-3]; the solver reaches ~1e-16 on any problem it accepts.
   double residual_tolerance = 1e-12;

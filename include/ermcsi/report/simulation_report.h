@@ -37,8 +37,10 @@ inline std::vector<TrajectoryColumn> simulation_columns(const SimulationResult& 
 
 /// The trajectory as CSV: one header line naming every column with its unit in brackets,
 /// "t [s],r1 [rad],...,theta1 [rad],...,dtheta1 [rad/s],...,u1 [N m],...,KF_1_1 [gain]", then one
-/// row per sample, 17 significant digits. Empty trajectory → header only.
-std::string simulation_csv(const SimulationResult& result);
+/// row per `stride`-th sample (1 = every sample, the first sample always included; stride >= 1)
+/// in the shortest decimal that reads back to the same double ("0.001", "-1.2345678901234567e-05"),
+/// so every value round-trips exactly. Empty trajectory → header only. (src/report/trajectory_csv.cpp)
+std::string simulation_csv(const SimulationResult& result, int stride = 1);
 
 /// The "step_response" object of `simulate --json`: {"signal", "units", "rise_limits",
 /// "settling_band", "joints": [{"joint", "summary": {steps, risen, settled, max_rise_time,
