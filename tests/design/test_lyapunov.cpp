@@ -107,6 +107,7 @@ TEST_CASE("1-norm condition estimate is within a factor n of the exact 2-norm va
   const Eigen::MatrixXd A = random_hurwitz(10, 7);
   const Eigen::MatrixXd Q = random_spd(10, 8);
   ermcsi::LyapunovOptions exact, estimate;
+  exact.kronecker_max_order = 16;  // the default computes it exactly only up to n = 2
   estimate.kronecker_max_order = 0;
   auto e = solve_lyapunov(A, Q, exact);
   auto h = solve_lyapunov(A, Q, estimate);
@@ -267,4 +268,40 @@ TEST_CASE("lyap: a non-Hurwitz A is a verdict, a singular one an error", "[desig
   ermcsi::LyapOptions o;
   o.residual_tolerance = 0.0;
   CHECK_FALSE(ermcsi::lyap(-Eigen::MatrixXd::Identity(2, 2), Q, o));
+}
+
+TEST_CASE("Lyapunov defaults: the exact Kronecker SVD up to n = 2 in solve_lyapunov, 16 in lyap",
+          "[lyapunov]") {
+  const Eigen::MatrixXd A = random_hurwitz(4, 21);
+  const Eigen::MatrixXd Q = random_spd(4, 22);
+  auto s = solve_lyapunov(A, Q);
+  auto l = ermcsi::lyap(A, Q);
+  REQUIRE((s.ok() && l.ok()));
+  CHECK(s->condition_method == "1-norm estimate");
+  CHECK(l->solution.condition_method == "kronecker-svd");
+  CHECK(l->forward_error_bound_rigorous);
+  // The estimate works on the operator in Schur coordinates, whose 2-norm inverse is the same:
+  // its sep lies within a factor n of the exact one.
+  CHECK(s->sep / l->solution.sep >= 1.0 / 4.0);
+  CHECK(s->sep / l->solution.sep <= 4.0);
+  CHECK(rel(s->P, l->solution.P) == 0.0);  // the solve itself does not depend on the estimator
+  auto two = solve_lyapunov(A.topLeftCorner(2, 2), Q.topLeftCorner(2, 2));
+  REQUIRE(two.ok());
+  CHECK(two->condition_method == "kronecker-svd");
+}
+
+TEST_CASE("Lyapunov: the small-storage path (n <= 8) and the heap path agree around n = 8",
+          "[lyapunov]") {
+  // n = 8 runs on fixed-capacity storage, n = 9 on the heap; each must match the long-double
+  // Kronecker solve to the same 1e-13 as the 12x12 test above.
+  for (int n : {7, 8, 9}) {
+    const Eigen::MatrixXd A = random_hurwitz(n, 30 + n);
+    const Eigen::MatrixXd Q = random_spd(n, 40 + n);
+    auto s = solve_lyapunov(A, Q);
+    auto k = solve_lyapunov_kronecker(A, Q);
+    REQUIRE((s.ok() && k.ok()));
+    INFO("n " << n << " condition " << s->condition);
+    CHECK(rel(s->P, *k) <= std::max(1e-13, s->condition * 1e-15));
+    CHECK(s->relative_residual <= 1e-15);
+  }
 }
