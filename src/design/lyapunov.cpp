@@ -26,7 +26,9 @@ template <int MaxN>
 struct Kernel {
   using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
   using LMat = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
-  using Blocks = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, MaxN, 1>;
+  // Block starts plus the end sentinel: n + 1 entries.
+  using Blocks = Eigen::Matrix<int, Eigen::Dynamic, 1, 0,
+                               MaxN == Eigen::Dynamic ? Eigen::Dynamic : MaxN + 1, 1>;
 
   // Real Schur factors M = U T Uᵀ, the diagonal block structure of T (start of each 1x1 or
   // 2x2 block), and the scale of T for the singularity test.
