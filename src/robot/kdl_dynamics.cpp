@@ -33,6 +33,42 @@ KDL::Chain with_point_mass(KDL::Chain chain, double kg, const Eigen::Vector3d& o
   return chain;
 }
 
+// The inertia of `segment` with its mass, centre of mass (in the segment frame) and rotational
+// inertia about the centre of mass scaled. KDL stores the rotational inertia about the segment
+// origin, I_o = I_c + m (|c|² 1 − c cᵀ) (parallel axis), so I_c is recovered first.
+KDL::RigidBodyInertia scaled_inertia(const KDL::RigidBodyInertia& in, double mass, double com,
+                                     double inertia) {
+  const double m = in.getMass();
+  if (m == 0.0) return in;  // a massless frame: nothing to scale
+  const KDL::Vector c = in.getCOG();
+  const KDL::RotationalInertia io = in.getRotationalInertia();
+  Eigen::Matrix3d Ic = Eigen::Map<const Eigen::Matrix3d>(io.data);
+  const Eigen::Vector3d cv(c.x(), c.y(), c.z());
+  Ic -= m * (cv.squaredNorm() * Eigen::Matrix3d::Identity() - cv * cv.transpose());
+  Ic = inertia * Ic;
+  return KDL::RigidBodyInertia(mass * m, c * com,
+                               KDL::RotationalInertia(Ic(0, 0), Ic(1, 1), Ic(2, 2), Ic(0, 1),
+                                                      Ic(0, 2), Ic(1, 2)));
+}
+
+// The chain with the bodies of its actuated joints scaled: joint i's segment and the fixed
+// segments after it (bolted to the same body) take factor i; segments before the first actuated
+// joint are the base and are left alone.
+KDL::Chain with_scaled_links(KDL::Chain chain, const InertialScales& s) {
+  int joint = -1;
+  for (unsigned k = 0; k < chain.getNrOfSegments(); ++k) {
+    KDL::Segment& seg = chain.getSegment(k);
+    if (seg.getJoint().getType() != KDL::Joint::Fixed) ++joint;
+    if (joint < 0) continue;
+    const auto at = [&](const std::vector<double>& v) {
+      return v.empty() ? 1.0 : v[static_cast<size_t>(joint)];
+    };
+    if (at(s.mass) == 1.0 && at(s.com) == 1.0 && at(s.inertia) == 1.0) continue;  // exact nominal
+    seg.setInertia(scaled_inertia(seg.getInertia(), at(s.mass), at(s.com), at(s.inertia)));
+  }
+  return chain;
+}
+
 // A per-run workspace: every KDL array and the Cholesky factor are allocated here, once, so that
 // the ~1e6 calls per simulation do not touch the heap.
 class KdlDynamics final : public RobotDynamics {
@@ -125,7 +161,7 @@ class KdlBackend final : public RobotBackend {
  public:
   KdlBackend(std::shared_ptr<const KDL::Chain> bare, const Eigen::VectorXd& damping,
              const Eigen::Vector3d& gravity, double payload, const Eigen::Vector3d& offset)
-      : bare_(std::move(bare)), gravity_(gravity), offset_(offset) {
+      : bare_(std::move(bare)), gravity_(gravity), offset_(offset), payload_(payload) {
     auto model = std::make_shared<KdlModel>();
     model->chain = with_point_mass(*bare_, payload, offset);
     model->damping = damping;
@@ -140,10 +176,21 @@ class KdlBackend final : public RobotBackend {
   Expected<std::shared_ptr<const RobotBackend>> with_payload(double kg) const override {
     return make_kdl_backend(*bare_, model_->damping, gravity_, kg, offset_);
   }
+  Expected<std::shared_ptr<const RobotBackend>> with_inertial_scales(
+      const InertialScales& s) const override {
+    return make_kdl_backend(with_scaled_links(*bare_, s), model_->damping, gravity_, payload_,
+                            offset_);
+  }
+  Expected<std::shared_ptr<const RobotBackend>> with_damping(
+      const std::vector<double>& b) const override {
+    return make_kdl_backend(*bare_, Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size())),
+                            gravity_, payload_, offset_);
+  }
 
  private:
   std::shared_ptr<const KDL::Chain> bare_;  // without payload, for with_payload()
   Eigen::Vector3d gravity_, offset_;
+  double payload_;
   std::shared_ptr<const KdlModel> model_;
 };
 

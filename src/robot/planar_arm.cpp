@@ -304,8 +304,27 @@ class PlanarBackend final : public RobotBackend {
     if (!arm) return arm.error();
     return std::shared_ptr<const RobotBackend>(std::make_shared<PlanarBackend>(std::move(*arm)));
   }
+  Expected<std::shared_ptr<const RobotBackend>> with_inertial_scales(
+      const InertialScales& s) const override {
+    ArmParameters p = arm_.parameters();
+    for (size_t i = 0; i < s.mass.size(); ++i) p.mass[i] *= s.mass[i];
+    for (size_t i = 0; i < s.com.size(); ++i) p.com[i] *= s.com[i];
+    for (size_t i = 0; i < s.inertia.size(); ++i) p.inertia[i] *= s.inertia[i];
+    return rebuilt(p);
+  }
+  Expected<std::shared_ptr<const RobotBackend>> with_damping(
+      const std::vector<double>& b) const override {
+    ArmParameters p = arm_.parameters();
+    p.viscous_friction = b;
+    return rebuilt(p);
+  }
 
  private:
+  static Expected<std::shared_ptr<const RobotBackend>> rebuilt(const ArmParameters& p) {
+    auto arm = PlanarArm::create(p);
+    if (!arm) return arm.error();
+    return std::shared_ptr<const RobotBackend>(std::make_shared<PlanarBackend>(std::move(*arm)));
+  }
   PlanarArm arm_;
 };
 

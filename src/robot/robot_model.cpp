@@ -1,6 +1,11 @@
 #include "ermcsi/robot/robot_model.h"
 
+#include <fmt/format.h>
+
+#include <limits>
 #include <utility>
+
+#include "ermcsi/core/checks.h"
 
 namespace ermcsi {
 
@@ -28,6 +33,43 @@ Expected<RobotModel> RobotModel::with_payload(double kg) const {
   auto backend = backend_->with_payload(kg);
   if (!backend) return backend.error();
   return RobotModel(name_, source_, joints_, kg, *backend);
+}
+
+Status InertialScales::Validate(int m) const {
+  for (auto [list, name] : {std::pair{&mass, "mass_scale"}, {&com, "com_scale"},
+                            {&inertia, "inertia_scale"}}) {
+    if (list->empty()) continue;
+    if (static_cast<int>(list->size()) != m)
+      return invalid_input(fmt::format("robot.{}: has {} entries, the robot has {} joints", name,
+                                       list->size(), m));
+    for (size_t i = 0; i < list->size(); ++i)
+      ERMCSI_RETURN_IF_ERROR(require_in_range(fmt::format("robot.{}[{}]", name, i + 1), (*list)[i],
+                                              0.0, std::numeric_limits<double>::infinity(), true,
+                                              true));
+  }
+  return Status::Ok();
+}
+
+Expected<RobotModel> RobotModel::with_inertial_scales(const InertialScales& scales) const {
+  ERMCSI_RETURN_IF_ERROR(scales.Validate(dof()));
+  if (scales.empty()) return *this;
+  auto backend = backend_->with_inertial_scales(scales);
+  if (!backend) return backend.error();
+  return RobotModel(name_, source_, joints_, payload_, *backend);
+}
+
+Expected<RobotModel> RobotModel::with_damping(const std::vector<double>& b) const {
+  if (static_cast<int>(b.size()) != dof())
+    return invalid_input(fmt::format("robot.damping: has {} entries, the robot has {} joints",
+                                     b.size(), dof()));
+  for (size_t i = 0; i < b.size(); ++i)
+    ERMCSI_RETURN_IF_ERROR(require_in_range(fmt::format("robot.damping[{}]", i + 1), b[i], 0.0,
+                                            std::numeric_limits<double>::infinity(), false, true));
+  auto backend = backend_->with_damping(b);
+  if (!backend) return backend.error();
+  std::vector<JointInfo> joints = joints_;
+  for (size_t i = 0; i < b.size(); ++i) joints[i].damping = b[i];
+  return RobotModel(name_, source_, std::move(joints), payload_, *backend);
 }
 
 Eigen::MatrixXd RobotModel::mass_matrix(const Eigen::VectorXd& q) const {

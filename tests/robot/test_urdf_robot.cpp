@@ -292,6 +292,61 @@ TEST_CASE("with_payload replaces the URDF model's payload", "[robot][urdf]") {
                 {"robot.payload: value -1 is outside the allowed range [0, inf)"});
 }
 
+TEST_CASE("with_inertial_scales and with_damping of the URDF arm equal the edited closed form",
+          "[robot][urdf]") {
+  // Two methods: KDL's chain with each link's mass, centre of mass and inertia about it scaled
+  // (through the parallel-axis decomposition of KDL's inertia about the joint), and the closed
+  // form of section IV-A with the same ArmParameters edited. Tolerance as above (round-off).
+  ChainOptions options;
+  options.payload = 1.0;
+  const RobotModel urdf = load(repo("robots/paper-two-link.urdf"), options);
+  InertialScales s;
+  s.mass = {1.0, 1.3};
+  s.com = {0.8, 1.25};
+  s.inertia = {1.5, 0.7};
+  auto scaled = urdf.with_inertial_scales(s);
+  REQUIRE(scaled.ok());
+  auto damped = scaled->with_damping({0.4, 0.15});
+  REQUIRE(damped.ok());
+  CHECK(damped->damping() == std::vector<double>{0.4, 0.15});
+  ArmParameters p = ArmParameters::paper();
+  p.mass = {3.0, 2.0 * 1.3};
+  p.com = {0.1 * 0.8, 0.1 * 1.25};
+  p.inertia = {0.03 * 1.5, 0.02 * 0.7};
+  p.viscous_friction = {0.4, 0.15};
+  auto closed = make_planar_robot(p);
+  REQUIRE(closed.ok());
+  check_same_dynamics(*damped, *closed);
+  // The payload is kept by the scaling and replaced on top of it (not scaled).
+  auto lighter = damped->with_payload(0.25);
+  REQUIRE(lighter.ok());
+  p.payload = 0.25;
+  check_same_dynamics(*lighter, *make_planar_robot(p));
+  // The unscaled robot is untouched (copies share nothing that changed).
+  check_same_dynamics(urdf, paper_closed_form(1.0));
+  // The planar back end does the same by editing its parameters.
+  auto planar = paper_closed_form(1.0).with_inertial_scales(s);
+  REQUIRE(planar.ok());
+  p.payload = 1.0;
+  p.viscous_friction.clear();
+  check_same_dynamics(*planar, *make_planar_robot(p));
+}
+
+TEST_CASE("bad inertial scales and damping are refused naming the entry", "[robot][urdf]") {
+  const RobotModel urdf = load(repo("robots/paper-two-link.urdf"));
+  InertialScales s;
+  s.mass = {1.0, 0.0};
+  check_refused(urdf.with_inertial_scales(s), ErrorCode::kInvalidInput, {"robot.mass_scale[2]"});
+  s.mass = {1.0};
+  check_refused(urdf.with_inertial_scales(s), ErrorCode::kInvalidInput,
+                {"robot.mass_scale", "1 entries", "2 joints"});
+  s.mass.clear();
+  s.inertia = {1.0, std::nan("")};
+  check_refused(urdf.with_inertial_scales(s), ErrorCode::kInvalidInput, {"robot.inertia_scale[2]"});
+  check_refused(urdf.with_damping({0.1, -0.1}), ErrorCode::kInvalidInput, {"robot.damping[2]"});
+  check_refused(urdf.with_damping({0.1}), ErrorCode::kInvalidInput, {"robot.damping", "2 joints"});
+}
+
 TEST_CASE("a payload offset in the tip frame moves the point mass", "[robot][urdf]") {
   // 1 kg 0.05 m beyond the end of link 2 (along it): at θ = 0 joint 2 holds 9.81 (2·0.1 + 1·0.25)
   // and joint 1 holds 9.81 (3·0.1 + 3·0.3 + 2·0.1 + 1·0.25) N m. Exact up to rounding.

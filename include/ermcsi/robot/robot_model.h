@@ -48,6 +48,21 @@ class RobotDynamics {
   virtual double potential_energy(const double* q) = 0;
 };
 
+/// Factors on the inertial parameters of the body each actuated joint moves (index i = joint i,
+/// base to tip; for a URDF chain the joint's child link and the links bolted to it by fixed
+/// joints). Each list is empty (all 1) or has dof() entries in (0, inf):
+///   mass    m_i -> s m_i (the centre of mass and the rotational inertia about it unchanged);
+///   com     the centre of mass c_i -> s c_i in the link frame (the paper's r_i -> s r_i);
+///   inertia the rotational inertia about the centre of mass I_ci -> s I_ci (the paper's J_i).
+/// The tip payload is not part of any link (RobotModel::with_payload).
+struct InertialScales {
+  std::vector<double> mass, com, inertia;
+
+  bool empty() const { return mass.empty() && com.empty() && inertia.empty(); }
+  /// Sizes (empty or m) and ranges; messages name "robot.mass_scale[i]" etc.
+  Status Validate(int m) const;
+};
+
 /// What a back end provides; implemented by the planar arm and the KDL chain.
 class RobotBackend {
  public:
@@ -55,6 +70,13 @@ class RobotBackend {
   virtual std::unique_ptr<RobotDynamics> make_dynamics() const = 0;
   /// The same robot with a point mass `kg` added at the tip (replacing any earlier payload).
   virtual Expected<std::shared_ptr<const RobotBackend>> with_payload(double kg) const = 0;
+  /// The same robot with its links' inertial parameters scaled (validated by the caller); the
+  /// payload stays where it is.
+  virtual Expected<std::shared_ptr<const RobotBackend>> with_inertial_scales(
+      const InertialScales& scales) const = 0;
+  /// The same robot with joint damping D = diag(b), N m s/rad (validated by the caller).
+  virtual Expected<std::shared_ptr<const RobotBackend>> with_damping(
+      const std::vector<double>& b) const = 0;
 };
 
 /// The plant. Const once built; copies share the back end.
@@ -80,6 +102,12 @@ class RobotModel {
   std::unique_ptr<RobotDynamics> dynamics() const { return backend_->make_dynamics(); }
   /// The same robot with the tip payload set to `kg`, [0, inf).
   Expected<RobotModel> with_payload(double kg) const;
+  /// The same robot with its links' masses, centres of mass and inertias scaled (relative to
+  /// this model's; see InertialScales). Errors: kInvalidInput naming "robot.mass_scale[i]" etc.
+  Expected<RobotModel> with_inertial_scales(const InertialScales& scales) const;
+  /// The same robot with joint damping b_i, N m s/rad, [0, inf), dof() entries (the D q̇ of
+  /// eq. (5); replaces JointInfo::damping). Errors: kInvalidInput naming "robot.damping[i]".
+  Expected<RobotModel> with_damping(const std::vector<double>& b) const;
 
   // Allocating conveniences for tests and reports (each makes a workspace).
   Eigen::MatrixXd mass_matrix(const Eigen::VectorXd& q) const;
