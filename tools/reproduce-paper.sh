@@ -39,9 +39,14 @@ run ermcsi-tune run
 run ermcsi-tune run --controller type2 --waive-osp --no-pid-baseline --max-evals 60 \
   --report reports/paper/tuning-type2.md
 # Robustness: 32 samples of payload, link masses, torque limits and noise seed, 3 controllers on
-# the same samples (96 simulations, about 75 s of CPU per core on 2 cores).
+# the same samples (96 simulations, about 75 s of CPU per core on 2 cores). The PID is the one
+# tuned above for the normal torque limits of paper-noise (the hand-picked gains if that tuning
+# found none).
+campaign_pid=()
+[ -s reports/paper/tuning-pid-normal.json ] &&
+  campaign_pid=(--pid-normal reports/paper/tuning-pid-normal.json)
 run ermcsi-tune campaign --scenario paper-noise --controller type1,type2,pid --samples 32 \
-  --threads "$(nproc)" --require iae=2.5 --require max_sink_theta1=0.2 \
+  --threads "$(nproc)" --require iae=2.5 --require max_sink_theta1=0.2 "${campaign_pid[@]}" \
   --report reports/paper/robustness.md
 # The shipped robots (robots/*.urdf): design, filter verdicts as above, and the closed loop.
 for urdf in robots/*.urdf; do

@@ -26,7 +26,8 @@ using namespace ermcsi;
 constexpr const char* kTool = "ermcsi-tune";
 
 struct CampaignFlags {
-  std::string config, scenario, robot, base, tip, design, sampling, results, worst_dir, report;
+  std::string config, scenario, robot, base, tip, design, sampling, results, worst_dir, report,
+      pid_normal, pid_strict;
   std::vector<std::string> controllers, require;
   long long samples = 0;
   unsigned long long seed = 1;
@@ -47,6 +48,8 @@ Expected<CampaignInputs> inputs_from_flags(const CampaignFlags& f, const CLI::Ap
   opt("--tip", f.tip, &in.tip);
   opt("--design", f.design, &in.design);
   opt("--sampling", f.sampling, &in.sampling);
+  opt("--pid-normal", f.pid_normal, &in.pid_normal);
+  opt("--pid-strict", f.pid_strict, &in.pid_strict);
   if (sub.count("--duration")) in.duration = f.duration;
   if (sub.count("--samples")) in.samples = f.samples;
   if (sub.count("--seed")) in.seed = f.seed;
@@ -163,7 +166,8 @@ namespace ermcsi::cli {
 std::function<int()> add_campaign_command(CLI::App& app, const std::string& command) {
   auto f = std::make_shared<CampaignFlags>();
   CLI::App* sub = app.add_subcommand(
-      "campaign", "Robustness campaign: Monte Carlo over payload, masses, torque limits, noise");
+      "campaign", "Robustness campaign: Monte Carlo over payload, link inertias, damping, torque limits, "
+      "noise, initial posture, sample rate");
   sub->add_option("--config", f->config, "TOML file: a simulate config plus [campaign]");
   sub->add_option("--scenario", f->scenario,
                   "built-in scenario (as for simulate; default paper-normal, with --robot "
@@ -176,6 +180,12 @@ std::function<int()> add_campaign_command(CLI::App& app, const std::string& comm
                   "controller kind(s), comma-separated, simulated on the same samples (type1 | "
                   "type2 | ermcsi | mcs | pid | off; default: [controller] or type2)")
       ->delimiter(',');
+  sub->add_option("--pid-normal", f->pid_normal,
+                  "tuned PID (JSON of 'ermcsi-tune run --controller pid --json') for a scenario "
+                  "with the paper's normal torque limits: the PID controller takes its gains and "
+                  "is named pid-tuned");
+  sub->add_option("--pid-strict", f->pid_strict,
+                  "the same for the paper's strict torque limits (paper-strict, -strict-slow)");
   sub->add_option("--samples", f->samples, "N, [1, 1000000] (default 64)");
   sub->add_option("--seed", f->seed, "design and bootstrap seed (default 1)");
   sub->add_option("--sampling", f->sampling, "sobol (default) | latin-hypercube | monte-carlo");

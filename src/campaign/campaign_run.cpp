@@ -5,12 +5,14 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <mutex>
 #include <optional>
 
 #include "ermcsi/campaign/campaign.h"
 #include "ermcsi/campaign/results_file.h"
 #include "ermcsi/core/interrupt.h"
+#include "ermcsi/sim/step_info.h"
 #include "task_runner.h"
 
 namespace ermcsi {
@@ -21,6 +23,14 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU time of the calling thread, s: with wall time, it separates a slow task (CPU) from a
+// thread that waited (load, contention).
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::vector<std::string> controller_names(const CampaignSpec& spec) {
@@ -62,21 +72,28 @@ SampleRecord evaluate_task(const CampaignSpec& spec, const std::vector<SampleVal
   r.controller = static_cast<int>(task % k);
   r.values = values[r.sample];
   const auto t0 = Clock::now();
-  SimulatorOptions o = spec.simulator;
-  o.record_trajectory = false;
+  const double cpu0 = thread_cpu_seconds();
   auto loop = perturbed_loop(spec.controllers[r.controller].nominal, spec.paper_arm, r.values);
+  SimulatorOptions o = sample_simulator_options(spec.simulator, r.values);
+  // The trajectory only for the stepinfo metrics, on the simulator's output grid.
+  o.record_trajectory = loop && step_metrics_apply(*loop);
   auto sim = loop ? simulate(*loop, o) : Expected<SimulationResult>(loop.error());
   if (sim) {
     r.termination = sim->termination;
     r.detail = sim->termination_detail;
     r.final_time = sim->final_time;
-    r.metrics = sample_metrics(sim->metrics);
+    std::optional<std::vector<JointStepResponse>> steps;
+    if (o.record_trajectory && !sim->trajectory.t.empty())
+      if (auto s = trajectory_step_response(sim->trajectory, loop->scenario.reference); s)
+        steps = std::move(*s);
+    r.metrics = sample_metrics(sim->metrics, steps ? &*steps : nullptr);
   } else {  // validated up front, so only a failed convergence or sensitivity rerun lands here
     r.termination = Termination::kDiverged;
     r.detail = sim.message();
     r.metrics.assign(sample_metric_names().size(), 0.0);
   }
   r.wall_seconds = seconds_since(t0);
+  r.cpu_seconds = thread_cpu_seconds() - cpu0;
   return r;
 }
 
@@ -129,7 +146,7 @@ Expected<CampaignResult> run_campaign(const CampaignSpec& spec, const CampaignOp
   if (options.distributed)
     detail::run_tasks_distributed(pending, options.threads, hooks, controller_names(spec));
   else
-    detail::run_tasks_on_threads(pending, options.threads, hooks);
+    detail::run_tasks_on_threads(pending, static_cast<int>(k), options.threads, hooks);
   if (!io.ok()) return io.error();
   for (long s = 0; s < spec.samples; ++s) {
     bool all = true;

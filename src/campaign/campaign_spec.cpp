@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <set>
@@ -43,24 +44,57 @@ Status validate_controllers(const CampaignSpec& spec) {
   return Status::Ok();
 }
 
-// An uncertain quantity must exist for the model: a mass scale needs the planar arm, a noise
-// seed a noisy scenario, a torque-limit scale finite limits.
+// Sample rates: each listed rate must divide every controller's run (rate · duration an
+// integer, as the simulator requires) and give a valid simulator configuration.
+Status validate_sample_rates(const CampaignSpec& spec, const Uncertainty& u,
+                             const std::string& field) {
+  for (size_t i = 0; i < u.distribution.values.size(); ++i) {
+    SimulatorOptions o = spec.simulator;
+    o.sample_rate = u.distribution.values[i];
+    const std::string at = fmt::format("{}.values[{}]", field, i + 1);
+    if (const Status st = o.Validate(); !st.ok()) return invalid_input(at + ": " + st.message());
+    if (o.sample_rate == 0.0) continue;
+    for (const CampaignController& c : spec.controllers) {
+      const double n = o.sample_rate * c.nominal.scenario.duration;
+      if (std::abs(n - std::round(n)) > 1e-9 * std::max(1.0, n))
+        return invalid_input(fmt::format(
+            "{}: {} Hz does not divide the run of {} s (rate x duration = {} must be an integer; "
+            "list rates that do)", at, format_number(o.sample_rate),
+            format_number(c.nominal.scenario.duration), format_number(n)));
+    }
+  }
+  return Status::Ok();
+}
+
+// An uncertain quantity must exist for the model: a link or joint index within the robot, a
+// noise seed a noisy scenario, a noise σ its noisy channel, a torque-limit scale finite limits.
 Status validate_applicability(const CampaignSpec& spec, const Uncertainty& u,
                               const std::string& field) {
+  using Q = UncertainQuantity;
+  const std::string key = uncertainty_index_key(u.quantity);
   for (const CampaignController& c : spec.controllers) {
-    if (u.quantity == UncertainQuantity::kMassScale && !spec.paper_arm)
-      return invalid_input(field + ": does not exist for robot '" + c.nominal.robot.name() +
-                           "' (a mass scale applies to the paper's planar arm only)");
-    if (u.quantity == UncertainQuantity::kNoiseSeed && !c.nominal.scenario.noise.enabled())
+    const RobotModel& robot = c.nominal.robot;
+    if (!key.empty() && u.index > robot.dof())
+      return invalid_input(fmt::format("{}: {} {} does not exist for robot '{}' ({} {}s)", field,
+                                       key, u.index, robot.name(), robot.dof(), key));
+    const NoiseOptions& noise = c.nominal.scenario.noise;
+    if (u.quantity == Q::kNoiseSeed && !noise.enabled())
       return invalid_input(fmt::format("{}: scenario '{}' has no observation noise (use a noisy "
                                        "scenario, e.g. paper-noise)", field,
                                        c.nominal.scenario.name));
-    if (u.quantity == UncertainQuantity::kTorqueLimitScale)
+    if ((u.quantity == Q::kVelocityNoiseSigma && !noise.velocity) ||
+        (u.quantity == Q::kPositionNoiseSigma && !noise.position))
+      return invalid_input(fmt::format(
+          "{}: scenario '{}' has no {} noise (scenario.noise.{} = false)", field,
+          c.nominal.scenario.name, u.quantity == Q::kVelocityNoiseSigma ? "velocity" : "position",
+          u.quantity == Q::kVelocityNoiseSigma ? "velocity" : "position"));
+    if (u.quantity == Q::kTorqueLimitScale)
       for (double l : c.nominal.torque_limits())
         if (!std::isfinite(l))
-          return invalid_input(field + ": robot '" + c.nominal.robot.name() +
+          return invalid_input(field + ": robot '" + robot.name() +
                                "' has a joint without a torque limit (give scenario.torque_limits)");
   }
+  if (u.quantity == Q::kSampleRate) return validate_sample_rates(spec, u, field);
   return Status::Ok();
 }
 
@@ -68,13 +102,10 @@ Status validate_applicability(const CampaignSpec& spec, const Uncertainty& u,
 Status validate_extremes(const CampaignSpec& spec) {
   for (int side = 0; side < 2; ++side) {
     SampleValues v;
-    for (const Uncertainty& u : spec.uncertainties) {
-      const double x = side ? u.distribution.max_value() : u.distribution.min_value();
-      if (u.quantity == UncertainQuantity::kPayload) v.payload = x;
-      if (u.quantity == UncertainQuantity::kMassScale) v.mass_scale = x;
-      if (u.quantity == UncertainQuantity::kTorqueLimitScale) v.torque_limit_scale = x;
-      if (u.quantity == UncertainQuantity::kNoiseSeed) v.noise_seed = u.first_seed;
-    }
+    for (const Uncertainty& u : spec.uncertainties)
+      v.set(u, u.quantity == UncertainQuantity::kNoiseSeed
+                   ? static_cast<double>(u.first_seed)
+                   : side ? u.distribution.max_value() : u.distribution.min_value());
     for (const CampaignController& c : spec.controllers) {
       auto loop = perturbed_loop(c.nominal, spec.paper_arm, v);
       if (!loop) return loop.error();
@@ -90,10 +121,10 @@ Status CampaignSpec::Validate() const {
   ERMCSI_RETURN_IF_ERROR(limits::require_int_within_limit("campaign.samples", samples, 1,
                                                           limits::kMaxCampaignSamples,
                                                           "kMaxCampaignSamples"));
-  std::set<UncertainQuantity> seen;
+  std::set<std::string> seen;
   for (const Uncertainty& u : uncertainties) {
-    const std::string field = "campaign.uncertainty." + to_string(u.quantity);
-    if (!seen.insert(u.quantity).second) return invalid_input(field + ": given twice");
+    const std::string field = "campaign.uncertainty." + u.name();
+    if (!seen.insert(u.name()).second) return invalid_input(field + ": given twice");
     ERMCSI_RETURN_IF_ERROR(u.Validate(field));
     ERMCSI_RETURN_IF_ERROR(validate_applicability(*this, u, field));
   }
@@ -119,39 +150,117 @@ Status CampaignOptions::Validate() const {
   return Status::Ok();
 }
 
+namespace {
+
+// Paper arm: the sample's arm parameters, from which the robot is rebuilt (as paper_closed_loop
+// builds it, so that the replay's [scenario.arm] gives the same robot).
+void perturb_arm(const SampleValues& v, ArmParameters* arm) {
+  if (v.payload) arm->payload = *v.payload;
+  if (v.mass_scale)
+    for (int i = 0; i < arm->dof(); ++i) {
+      arm->mass[i] *= *v.mass_scale;
+      arm->inertia[i] *= *v.mass_scale;
+    }
+  for (const auto& [k, x] : v.link_mass_scale) arm->mass[k - 1] *= x;
+  for (const auto& [k, x] : v.link_com_scale) arm->com[k - 1] *= x;
+  for (const auto& [k, x] : v.link_inertia_scale) arm->inertia[k - 1] *= x;
+  if (!v.joint_damping.empty()) arm->viscous_friction.resize(arm->length.size(), 0.0);
+  for (const auto& [k, x] : v.joint_damping) arm->viscous_friction[k - 1] = x;
+}
+
+// Any other robot: InertialScales (the replay's [robot] mass_scale, com_scale, inertia_scale)
+// and damping ([robot] damping) applied to the nominal model.
+Expected<RobotModel> perturb_robot(const SampleValues& v, const RobotModel& nominal) {
+  RobotModel robot = nominal;
+  const size_t m = static_cast<size_t>(nominal.dof());
+  InertialScales s;
+  if (v.mass_scale || !v.link_mass_scale.empty()) s.mass.assign(m, v.mass_scale.value_or(1.0));
+  if (v.mass_scale || !v.link_inertia_scale.empty())
+    s.inertia.assign(m, v.mass_scale.value_or(1.0));
+  if (!v.link_com_scale.empty()) s.com.assign(m, 1.0);
+  for (const auto& [k, x] : v.link_mass_scale) s.mass[k - 1] *= x;
+  for (const auto& [k, x] : v.link_com_scale) s.com[k - 1] *= x;
+  for (const auto& [k, x] : v.link_inertia_scale) s.inertia[k - 1] *= x;
+  if (!s.empty()) {
+    auto scaled = robot.with_inertial_scales(s);
+    if (!scaled) return scaled.error();
+    robot = *scaled;
+  }
+  if (!v.joint_damping.empty()) {
+    std::vector<double> b = robot.damping();
+    for (const auto& [k, x] : v.joint_damping) b[k - 1] = x;
+    auto damped = robot.with_damping(b);
+    if (!damped) return damped.error();
+    robot = *damped;
+  }
+  return robot;
+}
+
+// A link or joint index beyond the robot (checked by Validate; here for direct callers).
+Status check_indices(const SampleValues& v, int m) {
+  for (const auto& [name, x] : v.named()) {
+    const auto bracket = name.find('[');
+    if (bracket == std::string::npos) continue;
+    const int k = std::stoi(name.substr(bracket + 1));
+    if (k < 1 || k > m)
+      return invalid_input(fmt::format("campaign.uncertainty.{}: index {} does not exist for a "
+                                       "robot of {} joints", name, k, m));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Expected<ClosedLoopSpec> perturbed_loop(const ClosedLoopSpec& nominal, bool paper_arm,
                                         const SampleValues& v) {
   ClosedLoopSpec s = nominal;
+  const int m = nominal.robot.dof();
+  ERMCSI_RETURN_IF_ERROR(check_indices(v, m));
   if (v.torque_limit_scale) {
     std::vector<double> limits = nominal.torque_limits();
     for (double& l : limits) l *= *v.torque_limit_scale;
     s.scenario.torque_limits = limits;
   }
-  if (paper_arm && (v.payload || v.mass_scale)) {
-    ArmParameters& arm = s.scenario.arm;
-    if (v.payload) arm.payload = *v.payload;
-    if (v.mass_scale)
-      for (int i = 0; i < arm.dof(); ++i) {
-        arm.mass[i] *= *v.mass_scale;
-        arm.inertia[i] *= *v.mass_scale;
-      }
-    auto robot = make_planar_robot(arm);  // as paper_closed_loop builds it
+  const bool links = v.mass_scale || !v.link_mass_scale.empty() || !v.link_com_scale.empty() ||
+                     !v.link_inertia_scale.empty() || !v.joint_damping.empty();
+  if (paper_arm && (v.payload || links)) {
+    perturb_arm(v, &s.scenario.arm);
+    auto robot = make_planar_robot(s.scenario.arm);  // as paper_closed_loop builds it
     if (!robot) return robot.error();
     s.robot = *robot;
-  } else if (v.mass_scale) {
-    return invalid_input("campaign.uncertainty.mass_scale: does not exist for robot '" +
-                         nominal.robot.name() + "' (the paper's planar arm only)");
-  } else if (v.payload) {
-    s.scenario.payload = *v.payload;
+  } else {
+    if (links) {
+      auto robot = perturb_robot(v, nominal.robot);
+      if (!robot) return robot.error();
+      s.robot = *robot;
+    }
+    if (v.payload) s.scenario.payload = *v.payload;
   }
-  if (v.noise_seed) {
-    if (!s.scenario.noise.enabled())
-      return invalid_input("campaign.uncertainty.noise_seed: scenario '" + s.scenario.name +
-                           "' has no observation noise");
-    s.scenario.noise.seed = *v.noise_seed;
+  NoiseOptions& noise = s.scenario.noise;
+  if ((v.noise_seed && !noise.enabled()) || (v.velocity_noise_sigma && !noise.velocity) ||
+      (v.position_noise_sigma && !noise.position))
+    return invalid_input("campaign.uncertainty." +
+                         std::string(v.noise_seed && !noise.enabled() ? "noise_seed"
+                                     : v.velocity_noise_sigma && !noise.velocity
+                                         ? "velocity_noise_sigma"
+                                         : "position_noise_sigma") +
+                         ": scenario '" + s.scenario.name + "' has no such observation noise");
+  if (v.noise_seed) noise.seed = *v.noise_seed;
+  if (v.velocity_noise_sigma) noise.velocity_sigma = *v.velocity_noise_sigma;
+  if (v.position_noise_sigma) noise.position_sigma = *v.position_noise_sigma;
+  if (!v.initial_theta_offset.empty()) {
+    std::vector<double>& q0 = s.scenario.initial_theta;
+    if (q0.empty()) q0.assign(static_cast<size_t>(m), 0.0);
+    for (const auto& [k, x] : v.initial_theta_offset) q0[static_cast<size_t>(k - 1)] += x;
   }
   ERMCSI_RETURN_IF_ERROR(s.Validate());
   return s;
+}
+
+SimulatorOptions sample_simulator_options(const SimulatorOptions& base, const SampleValues& v) {
+  SimulatorOptions o = base;
+  if (v.sample_rate) o.sample_rate = *v.sample_rate;
+  return o;
 }
 
 Expected<std::vector<SampleValues>> campaign_samples(const CampaignSpec& spec) {

@@ -53,9 +53,9 @@ ControllerResult controller_result(const CampaignSpec& spec, const CampaignResul
   }
   const long n = static_cast<long>(recs.size());
   if (n > 0) c.failure_probability = wilson_interval(n - c.completed, n);
-  const ControllerKind kind = spec.controllers[k].nominal.controller.kind;
+  const ClosedLoopSpec& loop = spec.controllers[k].nominal;
   for (int i = 0; i < static_cast<int>(sample_metric_names().size()); ++i)
-    if (sample_metric_applies(i, kind)) c.metrics.push_back(metric_result(recs, i, stream(b, k, i, 0)));
+    if (sample_metric_applies(i, loop)) c.metrics.push_back(metric_result(recs, i, stream(b, k, i, 0)));
   for (const MetricThreshold& q : spec.requirements) {
     RequirementResult rr;
     rr.requirement = q;
@@ -101,11 +101,11 @@ void compute_statistics(const CampaignSpec& spec, const BootstrapOptions& b, Cam
   r->differences.clear();
   const int k = static_cast<int>(spec.controllers.size());
   for (int c = 0; c < k; ++c) r->controllers.push_back(controller_result(spec, *r, c, b));
-  const ControllerKind base = spec.controllers[0].nominal.controller.kind;
+  const ClosedLoopSpec& base = spec.controllers[0].nominal;
   for (int c = 1; c < k; ++c)
     for (int i = 0; i < static_cast<int>(sample_metric_names().size()); ++i)
       if (sample_metric_applies(i, base) &&
-          sample_metric_applies(i, spec.controllers[c].nominal.controller.kind))
+          sample_metric_applies(i, spec.controllers[c].nominal))
         r->differences.push_back(paired(spec, *r, c, i, stream(b, c, i, 1)));
 }
 

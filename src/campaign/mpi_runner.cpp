@@ -7,7 +7,6 @@
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <mutex>
@@ -99,18 +98,18 @@ namespace detail {
 
 void run_tasks_distributed(const std::vector<long>& tasks, int threads, const TaskHooks& hooks,
                            const std::vector<std::string>& controllers) {
-  std::atomic<size_t> next{0};
+  TaskQueue queue(tasks, static_cast<int>(controllers.size()));
   std::mutex done_mutex;
   const auto take = [&]() -> long {
     if (hooks.stop && hooks.stop()) return -1;
-    const size_t i = next.fetch_add(1);
-    return i < tasks.size() ? tasks[i] : -1;
+    return queue.take();
   };
   std::vector<std::thread> pool;  // this rank's simulations; the main thread serves the others
   for (int t = 0; t < threads && !tasks.empty(); ++t)
     pool.emplace_back([&]() {
       for (long task; (task = take()) >= 0;) {
         SampleRecord r = hooks.evaluate(task);
+        queue.finished(task, r.cpu_seconds);
         std::lock_guard<std::mutex> lock(done_mutex);
         hooks.finished(std::move(r));
       }
@@ -121,6 +120,8 @@ void run_tasks_distributed(const std::vector<long>& tasks, int threads, const Ta
     const std::string line = receive_string(status);
     if (status.MPI_TAG == kResult) {
       auto r = parse_results_record(line, controllers);
+      if (r) queue.finished(r->sample * static_cast<long>(controllers.size()) + r->controller,
+                            r->cpu_seconds);
       std::lock_guard<std::mutex> lock(done_mutex);
       if (r) hooks.finished(std::move(*r));
     }

@@ -33,8 +33,9 @@ Status run_campaign_worker(const CampaignSpec&) {
 namespace detail {
 
 void run_tasks_distributed(const std::vector<long>& tasks, int threads, const TaskHooks& hooks,
-                           const std::vector<std::string>&) {
-  if (!tasks.empty()) run_tasks_on_threads(tasks, threads, hooks);
+                           const std::vector<std::string>& controllers) {
+  if (!tasks.empty())
+    run_tasks_on_threads(tasks, static_cast<int>(controllers.size()), threads, hooks);
 }
 
 }  // namespace detail

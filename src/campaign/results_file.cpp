@@ -16,7 +16,7 @@ namespace ermcsi {
 
 namespace {
 
-constexpr const char* kFormat = "ermcsi-campaign-results-1";
+constexpr const char* kFormat = "ermcsi-campaign-results-2";
 
 Expected<Termination> parse_termination(const std::string& s) {
   for (auto t : {Termination::kCompleted, Termination::kDiverged, Termination::kStepLimit,
@@ -70,11 +70,14 @@ SampleRecord parse_record(const nlohmann::json& j, const std::vector<std::string
   if (it == controllers.end()) throw std::runtime_error("unknown controller '" + name + "'");
   r.controller = static_cast<int>(it - controllers.begin());
   const auto& v = j.at("values");
-  if (v.contains("payload")) r.values.payload = v["payload"].get<double>();
-  if (v.contains("mass_scale")) r.values.mass_scale = v["mass_scale"].get<double>();
-  if (v.contains("torque_limit_scale"))
-    r.values.torque_limit_scale = v["torque_limit_scale"].get<double>();
-  if (v.contains("noise_seed")) r.values.noise_seed = v["noise_seed"].get<std::uint64_t>();
+  for (const auto& [name, x] : v.items()) {
+    if (name == "noise_seed") {
+      r.values.noise_seed = x.get<std::uint64_t>();
+      continue;
+    }
+    const Status st = r.values.set_named(name, x.get<double>());
+    if (!st.ok()) throw std::runtime_error(st.message());
+  }
   auto t = parse_termination(j.at("outcome").get<std::string>());
   if (!t) throw std::runtime_error(t.message());
   r.termination = *t;
@@ -83,6 +86,7 @@ SampleRecord parse_record(const nlohmann::json& j, const std::vector<std::string
   const auto& m = j.at("metrics");
   for (const std::string& name : sample_metric_names()) r.metrics.push_back(m.at(name).get<double>());
   r.wall_seconds = j.value("wall_seconds", 0.0);
+  r.cpu_seconds = j.value("cpu_seconds", 0.0);
   return r;
 }
 
@@ -108,9 +112,7 @@ std::string results_record_line(const SampleRecord& r, const std::string& contro
   nlohmann::json j, values = nlohmann::json::object(), metrics = nlohmann::json::object();
   j["sample"] = r.sample;
   j["controller"] = controller_name;
-  if (r.values.payload) values["payload"] = *r.values.payload;
-  if (r.values.mass_scale) values["mass_scale"] = *r.values.mass_scale;
-  if (r.values.torque_limit_scale) values["torque_limit_scale"] = *r.values.torque_limit_scale;
+  for (const auto& [name, x] : r.values.named()) values[name] = x;
   if (r.values.noise_seed) values["noise_seed"] = *r.values.noise_seed;
   j["values"] = std::move(values);
   j["outcome"] = to_string(r.termination);
@@ -120,6 +122,7 @@ std::string results_record_line(const SampleRecord& r, const std::string& contro
   for (size_t i = 0; i < names.size() && i < r.metrics.size(); ++i) metrics[names[i]] = r.metrics[i];
   j["metrics"] = std::move(metrics);
   j["wall_seconds"] = r.wall_seconds;
+  j["cpu_seconds"] = r.cpu_seconds;
   return j.dump();
 }
 

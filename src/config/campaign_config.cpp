@@ -14,6 +14,7 @@
 #include "campaign_toml.h"
 #include "ermcsi/config/scenario_config.h"
 #include "ermcsi/config/toml_reader.h"
+#include "ermcsi/config/tuned_controller_file.h"
 #include "ermcsi/core/checks.h"
 #include "ermcsi/core/file_io.h"
 #include "ermcsi/core/limits.h"
@@ -58,26 +59,52 @@ Status read_distribution(const TableReader& t, Distribution* d) {
   return t.get_number_list("values", &d->values);
 }
 
+// One uncertainty from its table: the index key of a per-link / per-joint quantity, then the
+// distribution (or, for the noise seed, the first seed).
+Status read_uncertainty(const TableReader& t, UncertainQuantity q, const std::string& field,
+                        std::vector<Uncertainty>* out) {
+  Uncertainty u;
+  u.quantity = q;
+  const std::string key = uncertainty_index_key(q);
+  if (!key.empty()) {
+    if (!t.has(key))
+      return invalid_input(t.field(key) + ": is required (the 1-based " + key + " the value is for)");
+    ERMCSI_RETURN_IF_ERROR(t.get_int(key, &u.index));
+    if (u.index < 1 || u.index > limits::kMaxDof)
+      return t.error_at(key, fmt::format("{} is out of range [1, {}] (1-based, base to tip)",
+                                         u.index, limits::kMaxDof));
+  }
+  if (q == UncertainQuantity::kNoiseSeed) {
+    long long first = 1;
+    ERMCSI_RETURN_IF_ERROR(t.get_int("first", &first));
+    if (first < 0) return t.error_at("first", "must be >= 0");
+    u.first_seed = static_cast<std::uint64_t>(first);
+  } else {
+    ERMCSI_RETURN_IF_ERROR(read_distribution(t, &u.distribution));
+  }
+  ERMCSI_RETURN_IF_ERROR(u.Validate(key.empty() ? field : fmt::format("{}[{}]", field, u.index)));
+  out->push_back(u);
+  return Status::Ok();
+}
+
+// [campaign.uncertainty.NAME] tables; a per-link or per-joint quantity may also be an array of
+// tables ([[campaign.uncertainty.link_mass_scale]], one per link), each naming its index.
 Status read_uncertainties(const TableReader& t, const toml::table& raw, std::vector<Uncertainty>* out) {
   for (const auto& [key, node] : raw) {
     const std::string name(key.str());
     auto q = parse_uncertain_quantity(name, t.field(name));
     if (!q) return q.error();
+    if (node.is_array() && !uncertainty_index_key(*q).empty()) {
+      std::vector<TableReader> subs;
+      ERMCSI_RETURN_IF_ERROR(t.get_table_array(name, &subs));
+      for (const TableReader& sub : subs)
+        ERMCSI_RETURN_IF_ERROR(read_uncertainty(sub, *q, t.field(name), out));
+      continue;
+    }
     std::optional<TableReader> sub;
     ERMCSI_RETURN_IF_ERROR(t.get_table(name, &sub));
     if (!sub) return t.error_at(name, "must be a table ([campaign.uncertainty." + name + "])");
-    Uncertainty u;
-    u.quantity = *q;
-    if (*q == UncertainQuantity::kNoiseSeed) {
-      long long first = 1;
-      ERMCSI_RETURN_IF_ERROR(sub->get_int("first", &first));
-      if (first < 0) return sub->error_at("first", "must be >= 0");
-      u.first_seed = static_cast<std::uint64_t>(first);
-    } else {
-      ERMCSI_RETURN_IF_ERROR(read_distribution(*sub, &u.distribution));
-    }
-    ERMCSI_RETURN_IF_ERROR(u.Validate(t.field(name)));
-    out->push_back(u);
+    ERMCSI_RETURN_IF_ERROR(read_uncertainty(*sub, *q, t.field(name), out));
   }
   return Status::Ok();
 }
@@ -170,19 +197,62 @@ std::vector<toml::table> controller_tables(const CampaignInputs& in, const Campa
   return out;
 }
 
+// The PID tuned for the scenario's torque-limit regime (--pid-normal / --pid-strict, files of
+// `ermcsi-tune run --controller pid --json`), as the paper re-tuned its PID per regime: the
+// regime is the one whose built-in limits (paper-normal, paper-strict) the scenario has.
+Status apply_tuned_pid(const CampaignInputs& in, const std::vector<double>& limits,
+                       toml::table* ctrl, std::string* name) {
+  if (!in.pid_normal && !in.pid_strict) return Status::Ok();
+  auto normal = builtin_scenario("paper-normal"), strict = builtin_scenario("paper-strict");
+  const bool is_normal = normal && limits == normal->torque_limits;
+  const bool is_strict = strict && limits == strict->torque_limits;
+  const char* flag = is_normal ? "--pid-normal" : "--pid-strict";
+  const std::optional<std::string>& file = is_normal ? in.pid_normal : in.pid_strict;
+  if (!is_normal && !is_strict)
+    return invalid_input(fmt::format(
+        "{}: the scenario's torque limits [{}] are neither the paper's normal [{}] nor its strict "
+        "[{}] regime, so no tuned PID applies", in.pid_normal ? "--pid-normal" : "--pid-strict",
+        fmt::join(limits, ", "), fmt::join(normal->torque_limits, ", "),
+        fmt::join(strict->torque_limits, ", ")));
+  if (!file)
+    return invalid_input(fmt::format("{}: is needed for this scenario's torque limits [{}] (the "
+                                     "other regime's file was given)", flag,
+                                     fmt::join(limits, ", ")));
+  auto tuned = load_tuned_controller(*file);
+  if (!tuned) return tuned.error();
+  if (tuned->kind != ControllerKind::kPid)
+    return invalid_input(fmt::format("{}: '{}' tunes '{}', not a PID", flag, *file,
+                                     to_string(tuned->kind)));
+  for (auto [key, gains] : {std::pair{"kp", &tuned->kp}, {"ki", &tuned->ki}, {"kd", &tuned->kd}}) {
+    toml::array a;
+    for (double g : *gains) a.push_back(g);
+    ctrl->insert_or_assign(key, a);
+  }
+  if (name->empty()) *name = "pid-tuned";
+  return Status::Ok();
+}
+
 // One controller: its name and its simulate config, built and validated.
-Status add_controller(const toml::table& sim, toml::table ctrl, const std::string& source,
-                      CampaignConfig* cfg, SimulatorOptions* simulator, bool* paper_arm) {
+Status add_controller(const CampaignInputs& in, const toml::table& sim, toml::table ctrl,
+                      const std::string& source, CampaignConfig* cfg, SimulatorOptions* simulator,
+                      bool* paper_arm) {
   std::string name;
   if (auto n = ctrl["name"].value<std::string>()) name = *n;
   ctrl.erase("name");
-  if (name.empty()) name = ctrl["kind"].value<std::string>().value_or("type2");
   toml::table t = sim;
   t.insert_or_assign("controller", ctrl);
-  const std::string text = detail::to_toml_text(t);
   SimulationConfig c;
   ERMCSI_RETURN_IF_ERROR(apply_simulation_toml(
-      text, fmt::format("{} (as rebuilt for controller '{}')", source, name), &c));
+      detail::to_toml_text(t), fmt::format("{} (as rebuilt for controller '{}')", source, name), &c));
+  if (c.controller.kind == ControllerKind::kPid && !ctrl.contains("kp")) {
+    ERMCSI_RETURN_IF_ERROR(apply_tuned_pid(in, c.scenario.torque_limits, &ctrl, &name));
+    t.insert_or_assign("controller", ctrl);
+    c = SimulationConfig();
+    ERMCSI_RETURN_IF_ERROR(apply_simulation_toml(
+        detail::to_toml_text(t), fmt::format("{} (with the tuned PID of '{}')", source, name), &c));
+  }
+  if (name.empty()) name = ctrl["kind"].value<std::string>().value_or("type2");
+  const std::string text = detail::to_toml_text(t);
   auto loop = closed_loop_spec(c);
   if (!loop) return loop.error();
   cfg->spec.controllers.push_back({name, *loop, text});
@@ -268,11 +338,42 @@ Expected<CampaignConfig> load_campaign_config(const CampaignInputs& in) {
   ERMCSI_RETURN_IF_ERROR(edit_simulation_table(in, &sim));
   CampaignConfig cfg;
   for (const toml::table& c : controller_tables(in, file, sim))
-    ERMCSI_RETURN_IF_ERROR(add_controller(sim, c, source, &cfg, &cfg.spec.simulator,
+    ERMCSI_RETURN_IF_ERROR(add_controller(in, sim, c, source, &cfg, &cfg.spec.simulator,
                                           &cfg.spec.paper_arm));
   ERMCSI_RETURN_IF_ERROR(build_spec(in, file, &cfg));
   return cfg;
 }
+
+namespace {
+
+toml::array number_array(const std::vector<double>& v) {
+  toml::array a;
+  for (double x : v) a.push_back(x);
+  return a;
+}
+
+// A URDF robot's sample: its link scale factors and damping as [robot] keys, the factors
+// exactly as perturbed_loop composed them.
+void write_robot_values(const SampleValues& v, const RobotModel& robot, toml::table* t) {
+  toml::table& r = detail::subtable(*t, "robot");
+  const size_t m = static_cast<size_t>(robot.dof());
+  const double all = v.mass_scale.value_or(1.0);
+  const auto factors = [&](const std::map<int, double>& link, double base) {
+    std::vector<double> f(m, base);
+    for (const auto& [k, x] : link) f[static_cast<size_t>(k - 1)] *= x;
+    return f;
+  };
+  if (v.mass_scale || !v.link_mass_scale.empty())
+    r.insert_or_assign("mass_scale", number_array(factors(v.link_mass_scale, all)));
+  if (v.mass_scale || !v.link_inertia_scale.empty())
+    r.insert_or_assign("inertia_scale", number_array(factors(v.link_inertia_scale, all)));
+  if (!v.link_com_scale.empty())
+    r.insert_or_assign("com_scale", number_array(factors(v.link_com_scale, 1.0)));
+  if (!v.joint_damping.empty()) r.insert_or_assign("damping", number_array(robot.damping()));
+  if (v.payload) r.insert_or_assign("payload", *v.payload);
+}
+
+}  // namespace
 
 Expected<std::string> replay_toml(const CampaignConfig& cfg, int controller,
                                   const SampleValues& values, const std::string& comment) {
@@ -282,25 +383,37 @@ Expected<std::string> replay_toml(const CampaignConfig& cfg, int controller,
   auto doc = TomlDocument::parse(cfg.controller_toml.at(controller), c.name);
   if (!doc) return doc.error();
   toml::table t = doc->table();
-  const auto array = [](const std::vector<double>& v) {
-    toml::array a;
-    for (double x : v) a.push_back(x);
-    return a;
-  };
   const Scenario& sc = loop->scenario;  // the values exactly as the campaign simulated them
+  toml::table& scenario = detail::subtable(t, "scenario");
   if (values.torque_limit_scale)
-    detail::subtable(t, "scenario").insert_or_assign("torque_limits", array(sc.torque_limits));
-  if (cfg.spec.paper_arm && (values.payload || values.mass_scale)) {
-    toml::table& arm = detail::subtable(detail::subtable(t, "scenario"), "arm");
+    scenario.insert_or_assign("torque_limits", number_array(sc.torque_limits));
+  const bool links = values.mass_scale || !values.link_mass_scale.empty() ||
+                     !values.link_com_scale.empty() || !values.link_inertia_scale.empty() ||
+                     !values.joint_damping.empty();
+  if (cfg.spec.paper_arm && (values.payload || links)) {
+    toml::table& arm = detail::subtable(scenario, "arm");
     arm.insert_or_assign("payload", sc.arm.payload);
-    arm.insert_or_assign("mass", array(sc.arm.mass));
-    arm.insert_or_assign("inertia", array(sc.arm.inertia));
-  } else if (values.payload) {
-    detail::subtable(t, "robot").insert_or_assign("payload", *values.payload);
+    arm.insert_or_assign("mass", number_array(sc.arm.mass));
+    arm.insert_or_assign("com", number_array(sc.arm.com));
+    arm.insert_or_assign("inertia", number_array(sc.arm.inertia));
+    if (!sc.arm.viscous_friction.empty())
+      arm.insert_or_assign("friction", number_array(sc.arm.viscous_friction));
+  } else if (values.payload || links) {
+    write_robot_values(values, loop->robot, &t);
   }
+  if (!values.initial_theta_offset.empty())
+    scenario.insert_or_assign("initial_theta", number_array(sc.initial_theta));
+  toml::table* noise = nullptr;
+  if (values.noise_seed || values.velocity_noise_sigma || values.position_noise_sigma)
+    noise = &detail::subtable(scenario, "noise");
   if (values.noise_seed)
-    detail::subtable(detail::subtable(t, "scenario"), "noise")
-        .insert_or_assign("seed", static_cast<std::int64_t>(*values.noise_seed));
+    noise->insert_or_assign("seed", static_cast<std::int64_t>(*values.noise_seed));
+  if (values.velocity_noise_sigma)
+    noise->insert_or_assign("velocity_sigma", sc.noise.velocity_sigma);
+  if (values.position_noise_sigma)
+    noise->insert_or_assign("position_sigma", sc.noise.position_sigma);
+  if (values.sample_rate)
+    detail::subtable(t, "simulator").insert_or_assign("sample_rate", *values.sample_rate);
   std::string out;
   std::istringstream lines(comment);
   for (std::string line; std::getline(lines, line);) out += "# " + line + "\n";

@@ -152,7 +152,22 @@ Status read_robot(const TableReader& t, const std::string& source, SimulationCon
     chain.gravity = Eigen::Vector3d(g[0], g[1], g[2]);
   }
   if (urdf.empty()) return t.error_at("urdf", "is required in [robot] (the URDF file)");
-  return set_robot(relative_to(source, urdf), chain, false, c);
+  InertialScales scales;
+  std::vector<double> damping;
+  ERMCSI_RETURN_IF_ERROR(t.get_number_list("mass_scale", &scales.mass));
+  ERMCSI_RETURN_IF_ERROR(t.get_number_list("com_scale", &scales.com));
+  ERMCSI_RETURN_IF_ERROR(t.get_number_list("inertia_scale", &scales.inertia));
+  ERMCSI_RETURN_IF_ERROR(t.get_number_list("damping", &damping));
+  ERMCSI_RETURN_IF_ERROR(set_robot(relative_to(source, urdf), chain, false, c));
+  // The URDF's links scaled, then its damping replaced (the order a campaign sample uses).
+  auto scaled = c->robot->with_inertial_scales(scales);
+  if (!scaled) return t.locate(scaled.error());
+  if (!damping.empty()) {
+    scaled = scaled->with_damping(damping);
+    if (!scaled) return t.locate(scaled.error());
+  }
+  c->robot = *scaled;
+  return Status::Ok();
 }
 
 Status read_design(const TableReader& t, const std::string& source, SimulationConfig* c) {

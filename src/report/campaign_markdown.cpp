@@ -19,7 +19,7 @@ namespace {
 std::vector<double> completed_values(const CampaignSpec& spec, const CampaignResult& r, int k,
                                      int metric) {
   std::vector<double> x;
-  if (!sample_metric_applies(metric, spec.controllers[k].nominal.controller.kind)) return x;
+  if (!sample_metric_applies(metric, spec.controllers[k].nominal)) return x;
   for (const SampleRecord& s : r.records)
     if (s.controller == k && s.termination == Termination::kCompleted) x.push_back(s.metrics[metric]);
   std::sort(x.begin(), x.end());
@@ -177,10 +177,9 @@ std::vector<ReportFile> campaign_report_files(const CampaignSpec& spec, const Ca
   std::vector<ReportFile> files;
   const std::filesystem::path base(path);
   const std::string stem = (base.parent_path() / "figures" / base.stem()).string();
-  const ControllerKind kind = nominal.controller.kind;
   for (int i = 0; i < static_cast<int>(sample_metric_names().size()); ++i) {
     const auto x0 = completed_values(spec, r, 0, i);
-    if (!sample_metric_applies(i, kind) || x0.empty() || x0.front() == x0.back()) continue;
+    if (!sample_metric_applies(i, nominal) || x0.empty() || x0.front() == x0.back()) continue;
     for (const char* which : {"hist", "ecdf"}) {
       const std::string file = fmt::format("{}-{}-{}.svg", stem, sample_metric_names()[i], which);
       files.push_back({file, render_svg(which[0] == 'h' ? histogram(spec, r, i) : ecdf(spec, r, i))});

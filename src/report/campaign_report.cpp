@@ -18,9 +18,7 @@ json interval_json(const Interval& i) {
 
 json values_json(const SampleValues& v) {
   json j = json::object();
-  if (v.payload) j["payload"] = json_number(*v.payload);
-  if (v.mass_scale) j["mass_scale"] = json_number(*v.mass_scale);
-  if (v.torque_limit_scale) j["torque_limit_scale"] = json_number(*v.torque_limit_scale);
+  for (const auto& [name, x] : v.named()) j[name] = json_number(x);
   if (v.noise_seed) j["noise_seed"] = *v.noise_seed;
   return j;
 }

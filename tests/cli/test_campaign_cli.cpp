@@ -46,7 +46,7 @@ TEST_CASE("ermcsi-tune campaign: same JSON on 1 and 2 threads, worst sample repl
   CHECK(type1["name"] == "type1");
   CHECK(type1["metrics"]["iae"]["n"] == 4);
   CHECK(type1["requirements"][0]["n"] == 4);
-  CHECK(j["differences"].size() == 10);  // the metrics both controllers have
+  CHECK(j["differences"].size() == 14);  // the metrics both controllers have (with stepinfo)
   // The results file: a header and one line per sample and controller.
   const std::string lines = slurp(scratch("one.jsonl"));
   CHECK(std::count(lines.begin(), lines.end(), '\n') == 1 + 8);

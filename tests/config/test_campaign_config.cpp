@@ -22,7 +22,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 void check_replay(const CampaignConfig& cfg, int k, const SampleValues& v) {
   auto loop = perturbed_loop(cfg.spec.controllers[k].nominal, cfg.spec.paper_arm, v);
   REQUIRE(loop);
-  SimulatorOptions o = cfg.spec.simulator;
+  SimulatorOptions o = sample_simulator_options(cfg.spec.simulator, v);
   o.record_trajectory = false;
   auto direct = simulate(*loop, o);
   REQUIRE(direct);
@@ -42,6 +42,9 @@ void check_replay(const CampaignConfig& cfg, int k, const SampleValues& v) {
   CHECK(replayed->metrics.max_sink_theta1 == direct->metrics.max_sink_theta1);
   CHECK(replayed->metrics.kf_norm_max == direct->metrics.kf_norm_max);
   CHECK(replayed->solver.steps == direct->solver.steps);
+  CHECK(c.simulator.sample_rate == o.sample_rate);
+  CHECK(spec->scenario.initial_theta == loop->scenario.initial_theta);
+  CHECK(spec->robot.damping() == loop->robot.damping());
 }
 
 }  // namespace
@@ -116,4 +119,76 @@ TEST_CASE("replay TOML of a URDF-robot sample simulates to the same metrics") {
   v.payload = 0.61803398875;
   v.torque_limit_scale = 0.9;
   check_replay(*cfg, 0, v);
+}
+
+TEST_CASE("replay TOML reproduces link scales, damping, noise sigma, posture and sample rate") {
+  CampaignInputs in;
+  in.scenario = "paper-noise";
+  in.duration = 0.4;
+  in.controllers = {"type1", "pid"};
+  auto cfg = load_campaign_config(in);
+  REQUIRE(cfg);
+  SampleValues v;
+  v.payload = 0.377;
+  v.mass_scale = 1.0312345;
+  v.link_mass_scale[2] = 1.1712345;
+  v.link_com_scale[1] = 0.9123456;
+  v.link_inertia_scale[2] = 1.3456789;
+  v.joint_damping[2] = 0.0456789;
+  v.velocity_noise_sigma = 0.4567891;
+  v.initial_theta_offset[1] = 0.0312345;
+  v.sample_rate = 500;
+  check_replay(*cfg, 0, v);
+  check_replay(*cfg, 1, v);
+}
+
+TEST_CASE("replay TOML of a URDF sample carries the [robot] scale factors and damping") {
+  CampaignInputs in;
+  in.robot = std::string(ERMCSI_SOURCE_DIR) + "/robots/paper-two-link.urdf";
+  in.duration = 0.4;
+  in.controllers = {"type1"};
+  auto cfg = load_campaign_config(in);
+  REQUIRE(cfg);
+  SampleValues v;
+  v.payload = 0.61803398875;
+  v.mass_scale = 0.95;
+  v.link_mass_scale[1] = 1.1712345;
+  v.link_com_scale[2] = 0.9123456;
+  v.link_inertia_scale[1] = 1.3456789;
+  v.joint_damping[1] = 0.0456789;
+  v.initial_theta_offset[2] = -0.0312345;
+  v.sample_rate = 1000;
+  auto text = replay_toml(*cfg, 0, v, "urdf");
+  REQUIRE(text);
+  for (const char* key : {"mass_scale = [", "inertia_scale = [", "com_scale = [", "damping = ["})
+    CHECK(text->find(key) != std::string::npos);
+  check_replay(*cfg, 0, v);
+}
+
+TEST_CASE("[campaign.uncertainty] reads per-link arrays of tables and refuses a missing index") {
+  const std::string ok = write_temp("links.toml",
+      "[scenario]\nbase = \"paper-noise\"\nduration = 0.5\n"
+      "[[campaign.uncertainty.link_mass_scale]]\nlink = 1\nlower = 0.9\nupper = 1.1\n"
+      "[[campaign.uncertainty.link_mass_scale]]\nlink = 2\ndistribution = \"normal\"\n"
+      "mean = 1\nsd = 0.05\n"
+      "[campaign.uncertainty.joint_damping]\njoint = 2\nlower = 0\nupper = 0.2\n"
+      "[campaign.uncertainty.sample_rate]\ndistribution = \"choice\"\nvalues = [0, 1000]\n");
+  CampaignInputs in;
+  in.config_path = ok;
+  auto cfg = load_campaign_config(in);
+  REQUIRE(cfg);
+  REQUIRE(cfg->spec.uncertainties.size() == 4);
+  CHECK(cfg->spec.uncertainties[0].name() == "joint_damping[2]");  // toml++ orders keys
+  CHECK(cfg->spec.uncertainties[1].name() == "link_mass_scale[1]");
+  CHECK(cfg->spec.uncertainties[2].name() == "link_mass_scale[2]");
+  CHECK(cfg->spec.uncertainties[3].describe() == "sample_rate: choice(0, 1000)");
+  const std::string missing = write_temp("nolink.toml",
+      "[campaign.uncertainty.link_com_scale]\nlower = 0.9\nupper = 1.1\n");
+  in.config_path = missing;
+  auto bad = load_campaign_config(in);
+  REQUIRE_FALSE(bad);
+  CHECK(bad.message().find("campaign.uncertainty.link_com_scale.link: is required") !=
+        std::string::npos);
+  std::remove(ok.c_str());
+  std::remove(missing.c_str());
 }

@@ -42,8 +42,9 @@ struct MetricThreshold {
 struct CampaignSpec {
   std::vector<CampaignController> controllers;  ///< 1..16, same robot joint count
   /// The robot of every nominal loop is the planar arm built from scenario.arm (the paper's arm;
-  /// a mass scale or payload then rebuilds it from the perturbed ArmParameters). False: a URDF
-  /// (or other) robot, perturbed through RobotModel::with_payload; no mass scale.
+  /// inertial, damping and payload values then rebuild it from the perturbed ArmParameters).
+  /// False: a URDF (or other) robot, perturbed through RobotModel::with_inertial_scales,
+  /// with_damping and the scenario's payload.
   bool paper_arm = true;
   std::vector<Uncertainty> uncertainties;  ///< at most one per quantity
   std::vector<MetricThreshold> requirements;
@@ -83,6 +84,7 @@ struct SampleRecord {
   double final_time = 0.0;
   std::vector<double> metrics;  ///< in the order of sample_metric_names()
   double wall_seconds = 0.0;    ///< not part of any comparable output
+  double cpu_seconds = 0.0;     ///< CPU time of the simulating thread; not comparable either
 };
 
 struct RequirementResult {
@@ -126,10 +128,16 @@ struct CampaignResult {
   double wall_seconds = 0.0;
 };
 
-/// Builds sample `values`' closed loop from a nominal one (payload, masses, torque limits, noise
-/// seed replaced). Errors: kInvalidInput when the value does not fit the model.
+/// Builds sample `values`' closed loop from a nominal one: payload, link masses, centres of
+/// mass, inertias and joint damping (paper arm: in scenario.arm, the robot rebuilt from it; other
+/// robots: RobotModel::with_inertial_scales / with_damping), torque limits, noise seed and σ,
+/// initial angles (nominal θ(0) + offset). Errors: kInvalidInput when a value does not fit the
+/// model (a link the robot does not have, noise the scenario does not have).
 Expected<ClosedLoopSpec> perturbed_loop(const ClosedLoopSpec& nominal, bool paper_arm,
                                         const SampleValues& values);
+/// The simulator options of sample `values` (its controller sample rate, if varied).
+SimulatorOptions sample_simulator_options(const SimulatorOptions& base,
+                                          const SampleValues& values);
 
 /// The design rows and every sample's values.
 Expected<std::vector<SampleValues>> campaign_samples(const CampaignSpec& spec);

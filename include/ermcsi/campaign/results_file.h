@@ -19,7 +19,7 @@ std::string results_record_line(const SampleRecord& record, const std::string& c
 /// Parses a record line; its controller name is mapped to its index in `controllers`.
 Expected<SampleRecord> parse_results_record(const std::string& line,
                                             const std::vector<std::string>& controllers);
-/// The header line: {"format": "ermcsi-campaign-results-1", "fingerprint": {...}}.
+/// The header line: {"format": "ermcsi-campaign-results-2", "fingerprint": {...}}.
 std::string results_header_line(const std::map<std::string, std::string>& fingerprint);
 
 /// Reads a results file written for `fingerprint`. A different fingerprint is kInvalidInput

@@ -12,6 +12,11 @@
 //   [campaign.uncertainty.mass_scale]          # distribution = "normal", mean, sd
 //   [campaign.uncertainty.torque_limit_scale]  # distribution = "choice", values = [..]
 //   [campaign.uncertainty.noise_seed]          # first = 1: sample i gets seed first + i
+//   [[campaign.uncertainty.link_mass_scale]]   # link = 2, then a distribution (also link_com_scale,
+//                                              # link_inertia_scale; joint = k for joint_damping,
+//                                              # initial_theta_offset); one table per index
+//   [campaign.uncertainty.velocity_noise_sigma]  # rad/s (position_noise_sigma: rad)
+//   [campaign.uncertainty.sample_rate]         # distribution = "choice", values = [Hz, ...]
 //
 // Without [campaign.uncertainty] the defaults apply (campaign_default_uncertainties). Each
 // controller's closed loop is the simulate config with its [controller] table; every sample's
@@ -38,6 +43,10 @@ struct CampaignInputs {
   std::optional<long long> samples;
   std::optional<unsigned long long> seed;
   std::vector<std::pair<std::string, double>> requirements;  ///< metric, threshold
+  /// Tuned PID gains (`ermcsi-tune run --controller pid --json` files) per torque-limit regime:
+  /// every PID controller without its own kp/ki/kd takes the gains of the scenario's regime
+  /// (its limits those of paper-normal or paper-strict) and is named "pid-tuned" unless named.
+  std::optional<std::string> pid_normal, pid_strict;
 };
 
 struct CampaignConfig {

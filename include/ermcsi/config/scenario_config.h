@@ -12,7 +12,9 @@
 //                g_p_num, g_p_den, g_f_num, g_f_den (kind = "generalized")
 //   [simulator]  rtol, atol_angle, atol_velocity, atol_error_state, atol_gain, sample_rate,
 //                max_wall_seconds, check_convergence, output_interval, saturation_events
-//   [robot]      urdf (path, relative to the file), base, tip, payload, gravity = [x, y, z]
+//   [robot]      urdf (path, relative to the file), base, tip, payload, gravity = [x, y, z],
+//                mass_scale, com_scale, inertia_scale (per link factors, InertialScales),
+//                damping (per joint, N m s/rad, replaces the URDF's <dynamics damping>)
 //   [design]     file (a JSON design of `ermcsi-design synthesize --json`, relative to the file)
 //   [scenario] reference_csv = "file.csv" (t, r1..rm) replaces [[scenario.reference]]
 // With [robot], [scenario] base names a robot scenario (point-to-point, point-to-point-noise,
