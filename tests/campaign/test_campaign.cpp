@@ -307,7 +307,7 @@ TEST_CASE("campaign specs that cannot run are refused naming the field") {
   s.requirements = {{"iae", std::nan("")}};
   CHECK(s.Validate().message().find("campaign.requirements.iae") != std::string::npos);
   s = small_spec(2);
-  s.requirements = {{"overshoot", 1.0}};
+  s.requirements = {{"bandwidth", 1.0}};
   CHECK(s.Validate().message().find("unknown metric") != std::string::npos);
   s = small_spec(2);
   s.controllers[1].name = s.controllers[0].name;
