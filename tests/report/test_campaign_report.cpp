@@ -68,8 +68,8 @@ TEST_CASE("campaign Markdown: tables and one histogram and ECDF per varying metr
   const CampaignSpec spec = spec_with({ControllerKind::kType1, ControllerKind::kPid});
   const CampaignResult r = synthetic(spec);
   const auto files = campaign_report_files(spec, r, "/tmp/x/robustness.md", "ermcsi-tune campaign");
-  // 12 metrics, position_limit_time constant (0): 11 metrics x 2 plots + the Markdown.
-  REQUIRE(files.size() == 2 * 11 + 1);
+  // 16 metrics (with stepinfo), position_limit_time constant (0): 15 x 2 plots + the Markdown.
+  REQUIRE(files.size() == 2 * (sample_metric_names().size() - 1) + 1);  // all but metric 9 vary
   const std::string& md = files.back().content;
   CHECK(files.back().path == "/tmp/x/robustness.md");
   CHECK(md.find("wall time 123 s") != std::string::npos);
