@@ -3,6 +3,7 @@ ermcsi_stage(sim
     reference.cpp
     noise.cpp
     controllers.cpp
+    mrac.cpp
     scenario.cpp
     metrics.cpp
     state_layout.cpp

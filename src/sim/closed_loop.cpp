@@ -5,8 +5,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ermcsi/sim/mrac.h"
+
 
 namespace ermcsi {
+
+namespace {
+
+// MRAC's fixed gains come from the designer's robot (spec.robot: without the scenario's payload,
+// which is a change of the plant the a-priori model does not know) and the design's Ā, B̄.
+Expected<std::shared_ptr<const Controller>> mrac_controller(const ClosedLoopSpec& spec,
+                                                            const std::vector<double>& theta0) {
+  auto nominal = mrac_nominal_gains(spec.robot, spec.design.model, spec.controller.mrac, theta0);
+  if (!nominal) return nominal.error();
+  return make_mrac_controller(spec.controller, spec.design.C_E, *nominal);
+}
+
+}  // namespace
 
 Expected<ClosedLoopModel> ClosedLoopModel::build(const ClosedLoopSpec& spec,
                                                  const SimulatorOptions& options) {
@@ -28,16 +43,18 @@ Expected<ClosedLoopModel> ClosedLoopModel::build(const ClosedLoopSpec& spec,
     md.lower.push_back(j.lower);
     md.upper.push_back(j.upper);
   }
-  auto ctrl = make_controller(spec.controller, md.CE, md.limits);
+  const std::vector<double> zeros(static_cast<size_t>(md.m), 0.0);
+  md.theta0 = sc.initial_theta.empty() ? zeros : sc.initial_theta;
+  md.dtheta0 = sc.initial_dtheta.empty() ? zeros : sc.initial_dtheta;
+  auto ctrl = spec.controller.kind == ControllerKind::kMrac
+                  ? mrac_controller(spec, md.theta0)
+                  : make_controller(spec.controller, md.CE, md.limits);
   if (!ctrl) return ctrl.error();
   md.controller = *ctrl;
   md.reference = sc.reference;
   auto noise = NoiseSequence::create(sc.noise, md.m, sc.duration);
   if (!noise) return noise.error();
   md.noise = *noise;
-  const std::vector<double> zeros(static_cast<size_t>(md.m), 0.0);
-  md.theta0 = sc.initial_theta.empty() ? zeros : sc.initial_theta;
-  md.dtheta0 = sc.initial_dtheta.empty() ? zeros : sc.initial_dtheta;
   md.theta_bar0 = md.theta0;
   md.layout = StateLayout(md.m, spec.design.model.order, md.controller->state_blocks(),
                           md.controller->num_states());

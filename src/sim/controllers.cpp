@@ -16,10 +16,12 @@ Expected<ControllerKind> parse_controller_kind(const std::string& text, const st
   if (text == "generalized") return ControllerKind::kGeneralized;
   if (text == "ermcsi") return ControllerKind::kErMcsi;
   if (text == "mcs") return ControllerKind::kMcs;
+  if (text == "mrac") return ControllerKind::kMrac;
   if (text == "pid") return ControllerKind::kPid;
   if (text == "off") return ControllerKind::kOff;
   return invalid_input(fmt::format(
-      "{}: unknown controller '{}' (allowed: type1, type2, generalized, ermcsi, mcs, pid, off)",
+      "{}: unknown controller '{}' (allowed: type1, type2, generalized, ermcsi, mcs, mrac, pid, "
+      "off)",
       field, text));
 }
 
@@ -30,6 +32,7 @@ std::string to_string(ControllerKind kind) {
     case ControllerKind::kGeneralized: return "generalized";
     case ControllerKind::kErMcsi: return "ermcsi";
     case ControllerKind::kMcs: return "mcs";
+    case ControllerKind::kMrac: return "mrac";
     case ControllerKind::kPid: return "pid";
     case ControllerKind::kOff: return "off";
   }
@@ -60,6 +63,7 @@ Status ControllerSpec::Validate(int dof) const {
   }
   if (kind == ControllerKind::kOff) return Status::Ok();
   ERMCSI_RETURN_IF_ERROR(require_greater("d", d, 0.5));
+  if (kind == ControllerKind::kMrac) return mrac.Validate(dof);
   ERMCSI_RETURN_IF_ERROR(filters.Validate());
   if (kind == ControllerKind::kGeneralized) {
     if (!g_p) return invalid_input("g_p: the generalized controller needs a G_P transfer function");
@@ -446,6 +450,11 @@ Expected<std::shared_ptr<const Controller>> make_controller(
       return Ptr(std::make_shared<GainController>("mcs", C_E, GainController::Xi::kNone, 0.0,
                                                   std::move(blocks)));
     }
+    case ControllerKind::kMrac:
+      // Its fixed gains need the plant model, which this signature does not carry.
+      return invalid_input(
+          "controller: mrac needs the a-priori plant model of eq. (3); build it with "
+          "make_mrac_controller (sim/mrac.h), as simulate() does");
   }
   return invalid_input("controller: unknown kind");
 }

@@ -85,6 +85,7 @@ std::vector<std::string> parameter_names(ControllerKind kind, int dof) {
     case ControllerKind::kErMcsi:
     case ControllerKind::kMcs: return {"alpha", "beta", "d"};
     case ControllerKind::kPid: return pid_parameter_names(dof);
+    case ControllerKind::kMrac:  // not tunable here (TuningProblem::Validate refuses it)
     case ControllerKind::kOff: return {};
   }
   return {};
@@ -287,6 +288,9 @@ Status TuningProblem::Validate() const {
   if (controller == ControllerKind::kGeneralized)
     return invalid_input("controller: 'generalized' cannot be tuned here (use type1, type2, "
                          "ermcsi, mcs or pid)");
+  if (controller == ControllerKind::kMrac)
+    return invalid_input("controller: 'mrac' cannot be tuned here (its a-priori gains come from "
+                         "the robot model; set mrac.alpha, mrac.beta by hand)");
   if (base.kind != controller)
     return invalid_input("controller: the base specification is of another kind");
   const int dof = robot ? robot->dof() : 2;

@@ -125,11 +125,14 @@ TEST_CASE("closed-loop Jacobian matches central differences of the right-hand si
   // enough for the differences to resolve every entry (with α = 1e7, β = 1e9 the rounding
   // term alone reaches 1e-2); the structure of J is the same.
   for (ControllerKind kind : {ControllerKind::kType1, ControllerKind::kType2,
-                              ControllerKind::kPid, ControllerKind::kMcs, ControllerKind::kErMcsi}) {
+                              ControllerKind::kPid, ControllerKind::kMcs, ControllerKind::kErMcsi,
+                              ControllerKind::kMrac}) {
     ClosedLoopSpec spec = paper_spec("paper-normal", 1.0, kind);
     spec.controller.filters.alpha = 3.0;
     spec.controller.filters.beta = 5.0;
     spec.controller.filters.gamma = 0.3;
+    spec.controller.mrac.alpha = 3.0;
+    spec.controller.mrac.beta = 5.0;
     spec.scenario.torque_limits = {1e9, 1e9};
     auto model = ClosedLoopModel::build(spec, SimulatorOptions{});
     REQUIRE(model.ok());

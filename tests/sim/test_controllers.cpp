@@ -4,6 +4,7 @@
 #include <random>
 
 #include "ermcsi/sim/controllers.h"
+#include "ermcsi/sim/mrac.h"
 
 using namespace ermcsi;
 
@@ -80,6 +81,20 @@ TEST_CASE("analytic controller Jacobians match central differences", "[sim][cont
     INFO(to_string(kind));
     check_jacobian(**c, 7);
   }
+}
+
+TEST_CASE("analytic MRAC Jacobian matches central differences", "[sim][controllers][mrac]") {
+  // Fixed gains K, K_r of eq. (3) (any values: they enter linearly) on top of the δ laws.
+  ControllerSpec spec = ControllerSpec::paper(ControllerKind::kMrac);
+  spec.mrac.alpha = 3.0;
+  spec.mrac.beta = 5.0;
+  MracNominalGains g;
+  g.K = (Eigen::MatrixXd(2, 4) << 12.0, 1.5, -0.7, 0.2, 0.4, -0.3, 4.0, 0.9).finished();
+  g.K_r = (Eigen::MatrixXd(2, 2) << 11.0, -0.6, 0.3, 3.5).finished();
+  auto c = make_mrac_controller(spec, paper_ce(), g);
+  REQUIRE(c.ok());
+  CHECK((*c)->num_states() == 2 * 4 + 2 * 2);  // one PI state per entry of δK, δK_r
+  check_jacobian(**c, 11);
 }
 
 TEST_CASE("generalized Er-MCSI law: u = K_P x_PE + K_F x_FE with K = G{y_E x^T}", "[sim][controllers]") {

@@ -42,7 +42,7 @@ TEST_CASE("every controller runs on every scenario (short windows)", "[sim][scen
   for (const std::string& name : builtin_scenario_names())
     for (ControllerKind kind : {ControllerKind::kType1, ControllerKind::kType2,
                                 ControllerKind::kErMcsi, ControllerKind::kMcs,
-                                ControllerKind::kPid}) {
+                                ControllerKind::kMrac, ControllerKind::kPid}) {
       INFO(name << " / " << to_string(kind));
       SimulatorOptions opt;
       opt.record_trajectory = false;

@@ -3,6 +3,8 @@
 //    type 1 (eq. (21)) and type 2 (eq. (22)) filters;
 //  - standard Er-MCSI (eq. (4)): x_I = C ∫x_PE, an m x m gain K_I and K_E on x_PE;
 //  - MCS (eqs. (1)–(2)): gains on the measured state x and the reference r;
+//  - MRAC (eq. (3)): fixed gains K, K_r from a priori plant knowledge plus MCS-like adaptive
+//    corrections δK, δK_r (sim/mrac.h builds it);
 //  - a per-joint PID on the model-following error θ̄ − θ (optional anti-windup), the baseline;
 //  - "off": zero torque, the passive arm.
 #pragma once
@@ -25,13 +27,48 @@ enum class ControllerKind {
   kGeneralized,  ///< generalized Er-MCSI with ControllerSpec::g_p, g_f      eq. (18)
   kErMcsi,       ///< standard Er-MCSI, u = K_I x_I + K_E x_PE, PI laws β + α/q  eq. (4)
   kMcs,          ///< MCS, u = K x + K_r r, PI laws β + α/q                   eqs. (1)–(2)
+  kMrac,         ///< MRAC, u = −[K − δK] x + [K_r + δK_r] r, δ laws β + α/q   eq. (3)
   kPid,          ///< per-joint PID on θ̄ − θ
   kOff,          ///< no controller: u = 0 (the passive arm, to check a model falls as it should)
 };
 
-/// "type1", "type2", "generalized", "ermcsi", "mcs", "pid", "off"; the error names `field`.
+/// "type1", "type2", "generalized", "ermcsi", "mcs", "mrac", "pid", "off"; the error names
+/// `field`.
 Expected<ControllerKind> parse_controller_kind(const std::string& text, const std::string& field);
 std::string to_string(ControllerKind kind);
+
+/// The MRAC of eq. (3): what it is told about the plant, and its adaptation weights.
+///
+/// The fixed gains K (m x mn) and K_r (m x m) are the perfect-model-matching gains of the
+/// a-priori plant model  ẋ = A₀x + B_E B₀ u  (eq. (5) without the unknown d(t)):
+///   B_E B₀ K = A₀ − Ā,  B_E B₀ K_r = B̄,   with B₀ = M₀⁻¹ and A₀'s last row per joint −M₀⁻¹D₀,
+/// i.e. K = −M₀ B_Eᵀ Ā − D₀ (on the θ̇ columns), K_r = M₀ B_Eᵀ B̄. M₀ = s·M(q*) is the robot's
+/// inertia at the posture q* and D₀ = s·D its viscous damping; gravity, Coriolis and centrifugal
+/// torques are not modelled (they are eq. (5)'s d(t)). The corrections follow the PI law of
+/// eq. (1) on the output error y_E = C_E x_PE (eq. (13)):
+///   δK = α ∫ y_E xᵀ dt + β y_E xᵀ,   δK_r = α ∫ y_E rᵀ dt + β y_E rᵀ.
+/// With B₀ symmetric positive definite and C_E = B_Eᵀ P (eqs. (14)–(15)), a linear plant that
+/// meets the matching condition has V = x_PEᵀ P x_PE + (1/α) tr(K̃ᵀ B K̃) non-increasing.
+/// Eq. (3) has no bias term: at x = 0, r = 0 it commands no torque, so a gravity load is held
+/// only through a position error (the operating-point sensitivity Er-MCSI removes, section I).
+struct MracParameters {
+  /// Weight of the integral part of the δ laws, (0, 1e12]; SI units of the entries it feeds
+  /// (N m per (rad s)·rad per s for a θ column). Small by design: the fixed gains do the work and
+  /// the adaptive terms are "merely small quantities" (section II); on the paper's arm over 20 s
+  /// the defaults keep δK about the size of K (Er-MCSI's α 1e7, β 1e9 act on error signals).
+  double alpha = 1e3;
+  /// Weight of the proportional part of the δ laws, (0, 1e12]; units as α times s.
+  double beta = 100.0;
+  /// q*, rad, one per joint, finite: where the nominal inertia M₀ = s·M(q*) is evaluated;
+  /// empty = the run's initial posture θ(0).
+  std::vector<double> posture;
+  /// s, (0, 1e3]: the a-priori model is s times the true one (M₀ = s M(q*), D₀ = s D); 1 = the
+  /// robot's own inertia and damping, other values model a wrong a-priori model.
+  double model_scale = 1.0;
+
+  /// Ranges and the posture's size; messages name the field ("mrac.alpha", "mrac.posture[2]").
+  Status Validate(int dof) const;
+};
 
 /// What to control with. Defaults are the paper's (section IV-E).
 struct ControllerSpec {
@@ -47,6 +84,8 @@ struct ControllerSpec {
   /// kPid only: conditional integration (stop integrating while the output saturates in the
   /// direction of the error).
   bool anti_windup = false;
+  /// kMrac only: plant knowledge and adaptation weights of eq. (3); uses `d` for C_E as well.
+  MracParameters mrac;
 
   /// Checks the fields the kind uses; `dof` sizes the PID gain lists. Messages name the field.
   Status Validate(int dof) const;
