@@ -33,7 +33,9 @@ struct SimFlags {
   std::string config, scenario, controller, kp, ki, kd, csv, report, paper_report;
   std::string pid_normal, pid_strict;
   std::string robot, base, tip, design, q0, reference_csv, mat;
+  std::string mrac_posture;
   double payload = 0;
+  double mrac_alpha = 0, mrac_beta = 0, mrac_model_scale = 0;
   double alpha = 0, beta = 0, eps = 0, eps0 = 0, gamma = 0, tau = 0, d = 0, duration = 0,
          rtol = 0, sample_rate = 0, max_wall = 0, csv_period = 0;
   unsigned long long seed = 1;
@@ -100,6 +102,14 @@ Status check_controller_flags(const CLI::App& sub, ControllerKind kind) {
   if (kind == K::kErMcsi || kind == K::kMcs)
     ERMCSI_RETURN_IF_ERROR(cli::reject_flags(sub, {"--eps", "--eps0", "--gamma", "--tau"},
                                              why + " (its PI laws use only --alpha, --beta)"));
+  if (kind != K::kMrac)
+    ERMCSI_RETURN_IF_ERROR(cli::reject_flags(
+        sub, {"--mrac-alpha", "--mrac-beta", "--mrac-posture", "--mrac-model-scale"},
+        why + " (MRAC parameters of eq. (3); use --controller mrac)"));
+  if (kind == K::kMrac)
+    ERMCSI_RETURN_IF_ERROR(cli::reject_flags(
+        sub, {"--alpha", "--beta", "--eps", "--eps0", "--gamma", "--tau"},
+        why + " (its δ laws take --mrac-alpha, --mrac-beta)"));
   if (kind == K::kType1)
     ERMCSI_RETURN_IF_ERROR(cli::reject_flags(sub, {"--gamma", "--tau"},
                                              why + " (γ, τ are type 2's G_P, eq. 22)"));
@@ -131,6 +141,15 @@ Status apply_flags(const SimFlags& f, const CLI::App& sub, SimulationConfig* c) 
     c->controller.d = f.d;
   }
   if (sub.count("--anti-windup")) c->controller.anti_windup = true;
+  MracParameters& mrac = c->controller.mrac;
+  if (sub.count("--mrac-alpha")) mrac.alpha = f.mrac_alpha;
+  if (sub.count("--mrac-beta")) mrac.beta = f.mrac_beta;
+  if (sub.count("--mrac-model-scale")) mrac.model_scale = f.mrac_model_scale;
+  if (sub.count("--mrac-posture")) {
+    auto q = parse_coefficient_list(f.mrac_posture, "--mrac-posture");
+    if (!q) return q.error();
+    mrac.posture = *q;
+  }
   const auto gains = [&](const char* flag, const std::string& text, std::vector<double>* out) -> Status {
     if (!sub.count(flag)) return Status::Ok();
     auto v = parse_coefficient_list(text, flag);
@@ -159,6 +178,21 @@ Status apply_flags(const SimFlags& f, const CLI::App& sub, SimulationConfig* c) 
   // Validate everything before any work (the kinds' unused fields are still checked for NaN).
   if (!c->robot) ERMCSI_RETURN_IF_ERROR(c->scenario.Validate());
   ERMCSI_RETURN_IF_ERROR(c->controller.filters.Validate());
+  if (c->controller.kind == ControllerKind::kMrac) {
+    const int m = c->robot ? c->robot->dof() : c->scenario.dof();
+    if (const Status v = mrac.Validate(m); !v.ok()) {
+      // Name the flag the value came from ("--mrac-alpha: ...") when a flag set it.
+      std::string msg = v.message();
+      for (const char* key : {"alpha", "beta", "posture", "model_scale"}) {
+        const std::string field = std::string("mrac.") + key, flag = "--mrac-" + std::string(key);
+        std::string dashed = flag;
+        std::replace(dashed.begin(), dashed.end(), '_', '-');
+        if (msg.rfind(field, 0) == 0 && sub.count(dashed))
+          return invalid_input(dashed + msg.substr(field.size()));
+      }
+      return v;
+    }
+  }
   ERMCSI_RETURN_IF_ERROR(c->simulator.Validate());
   return Status::Ok();
 }
@@ -334,7 +368,7 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
   sub->add_option("--reference-csv", f->reference_csv,
                   "reference r(t) from a CSV file with header t,r1..rm (PCHIP interpolation)");
   sub->add_option("--q0", f->q0, "initial joint angles in rad, one per joint (q1,...,qm)");
-  sub->add_option("--controller", f->controller, "type1 | type2 | ermcsi | mcs | pid | off");
+  sub->add_option("--controller", f->controller, "type1 | type2 | ermcsi | mcs | mrac | pid | off");
   sub->add_option("--alpha", f->alpha, "α of eq. (21), > 0 (default 1e7)");
   sub->add_option("--beta", f->beta, "β of eq. (21), > 0 (default 1e9)");
   sub->add_option("--eps", f->eps, "ε of eq. (21), >= 0 (default 0.1)");
@@ -346,6 +380,16 @@ std::function<int()> add_simulate_command(CLI::App& app, const std::string& comm
   sub->add_option("--ki", f->ki, "PID integral gains, one per joint; --controller pid");
   sub->add_option("--kd", f->kd, "PID derivative gains, one per joint; --controller pid");
   sub->add_flag("--anti-windup", f->anti_windup, "PID: conditional integration; --controller pid");
+  sub->add_option("--mrac-alpha", f->mrac_alpha,
+                  "MRAC: α of the δK, δK_r laws of eq. (3), (0, 1e12] (default 1000)");
+  sub->add_option("--mrac-beta", f->mrac_beta,
+                  "MRAC: β of the δK, δK_r laws of eq. (3), (0, 1e12] (default 100)");
+  sub->add_option("--mrac-posture", f->mrac_posture,
+                  "MRAC: posture q* in rad where the a-priori inertia M(q*) is taken, one per joint "
+                  "(default: θ(0))");
+  sub->add_option("--mrac-model-scale", f->mrac_model_scale,
+                  "MRAC: a-priori model = s times the robot's inertia and damping, (0, 1e3] "
+                  "(default 1)");
   sub->add_option("--duration", f->duration, "simulated time in s, (0, 1e6]");
   sub->add_option("--seed", f->seed, "noise seed, [0, 2^64 - 1] (default 1); noise scenarios only")
       ->check(cli::unsigned_integer());

@@ -101,7 +101,8 @@ void bind_sim(py::module_& m) {
         py::arg("seed") = py::none(),
         R"(Simulate the closed loop once, as `ermcsi-tune simulate` does; returns (trajectory, metrics).
 
-controller: type2 (default) | type1 | ermcsi | mcs | pid | off. scenario: paper-normal (default) |
+controller: type2 (default) | type1 | ermcsi | mcs | mrac | pid | off (mrac: eq. (3), [controller.mrac]
+in config). scenario: paper-normal (default) |
 paper-strict | paper-strict-slow | paper-noise | paper-windup, or with robot (a URDF path):
 point-to-point (default) | point-to-point-noise | hold. config: a TOML file as --config, applied
 first. duration [s] and seed override the scenario's.

@@ -14,4 +14,12 @@ Status read_filter_keys(const TableReader& t, ControllerSpec* spec) {
   return Status::Ok();
 }
 
+Status read_mrac_keys(const TableReader& t, MracParameters* mrac) {
+  ERMCSI_RETURN_IF_ERROR(t.get_number("alpha", &mrac->alpha));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("beta", &mrac->beta));
+  ERMCSI_RETURN_IF_ERROR(t.get_number_list("posture", &mrac->posture));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("model_scale", &mrac->model_scale));
+  return Status::Ok();
+}
+
 }  // namespace ermcsi

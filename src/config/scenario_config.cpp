@@ -104,6 +104,9 @@ Status read_controller(const TableReader& t, ControllerSpec* c) {
     c->kind = *k;
   }
   ERMCSI_RETURN_IF_ERROR(read_filter_keys(t, c));
+  std::optional<TableReader> mrac;
+  ERMCSI_RETURN_IF_ERROR(t.get_table("mrac", &mrac));
+  if (mrac) ERMCSI_RETURN_IF_ERROR(read_mrac_keys(*mrac, &c->mrac));
   ERMCSI_RETURN_IF_ERROR(t.get_number_list("kp", &c->kp));
   ERMCSI_RETURN_IF_ERROR(t.get_number_list("ki", &c->ki));
   ERMCSI_RETURN_IF_ERROR(t.get_number_list("kd", &c->kd));
@@ -250,6 +253,10 @@ Status apply_simulation_toml(const std::string& text, const std::string& source,
   }
   if (ctrl)
     if (const Status v = config->controller.filters.Validate(); !v) return ctrl->locate(v.error());
+  if (ctrl && ctrl->has("mrac")) {
+    const int dof = r ? r->dof() : config->scenario.dof();
+    if (const Status v = config->controller.mrac.Validate(dof); !v) return ctrl->locate(v.error());
+  }
   if (sim)
     if (const Status v = config->simulator.Validate(); !v) return sim->locate(v.error());
   return Status::Ok();

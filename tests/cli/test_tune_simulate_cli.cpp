@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -35,6 +36,28 @@ TEST_CASE("ermcsi-tune simulate --json prints the metrics and solver keys", "[cl
   // Applied torque never exceeds the limits 30/11 N m.
   CHECK(j["metrics"]["peak_applied_torque"][0].get<double>() <= 30.0);
   CHECK(j["metrics"]["peak_applied_torque"][1].get<double>() <= 11.0);
+}
+
+TEST_CASE("ermcsi-tune simulate --controller mrac runs eq. (3), flags and [controller.mrac] apply",
+          "[cli][simulate][mrac]") {
+  const auto exact = run_command(sim() + " --controller mrac --duration 0.5 --json");
+  REQUIRE(exact.exit_code == 0);
+  const auto j = nlohmann::json::parse(exact.out);
+  CHECK(j["controller"] == "mrac");
+  CHECK(j["metrics"]["peak_applied_torque"][0].get<double>() <= 30.0);
+  // A wrong a-priori model, once by flag and once by file: the same run, not the exact one.
+  const auto flag = run_command(sim() + " --controller mrac --mrac-model-scale 0.5 --duration 0.5 "
+                                        "--json");
+  REQUIRE(flag.exit_code == 0);
+  const std::string dir = "/tmp/ermcsi-cli-mrac";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/m.toml") << "[controller]\nkind = \"mrac\"\n[controller.mrac]\n"
+                                    "model_scale = 0.5\n";
+  const auto file = run_command(sim() + " --config " + dir + "/m.toml --duration 0.5 --json");
+  REQUIRE(file.exit_code == 0);
+  const auto jf = nlohmann::json::parse(flag.out), jt = nlohmann::json::parse(file.out);
+  CHECK(jf["metrics"]["iae"] == jt["metrics"]["iae"]);
+  CHECK(jf["metrics"]["iae"] != j["metrics"]["iae"]);
 }
 
 TEST_CASE("ermcsi-tune simulate writes the CSV with the issue's columns and a report",

@@ -91,6 +91,19 @@ class SimulateTest(unittest.TestCase):
         self.assertEqual(traj["theta"].shape, (51, 2))
         self.assertEqual(len(metrics["iae"]), 2)
 
+    def test_mrac_from_config(self):
+        # eq. (3): the [controller.mrac] table reaches the run; a wrong a-priori model (half the
+        # inertia) tracks differently from the exact one.
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "m.toml")
+            with open(path, "w") as f:
+                f.write('[controller]\nkind = "mrac"\n[controller.mrac]\nmodel_scale = 0.5\n')
+            half, metrics = ermcsi.simulate(config=path, duration=0.2)
+        exact, _ = ermcsi.simulate(controller="mrac", duration=0.2)
+        self.assertEqual(half["theta"].shape, (201, 2))
+        self.assertTrue(np.all(np.isfinite(metrics["iae"])))
+        self.assertFalse(np.array_equal(half["theta"], exact["theta"]))
+
     def test_invalid_names_raise_value_error(self):
         with self.assertRaisesRegex(ValueError, "controller"):
             ermcsi.simulate(controller="type9")
