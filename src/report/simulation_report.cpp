@@ -7,6 +7,7 @@
 
 #include "ermcsi/report/svg_plot.h"
 #include "ermcsi/report/json_values.h"
+#include "ermcsi/studies/mrac_verdict.h"
 
 namespace ermcsi {
 namespace {
@@ -261,6 +262,19 @@ std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const
   return files;
 }
 
+namespace {
+// What the extra MRAC runs were given that the Er-MCSI runs were not (studies/mrac_verdict.h).
+std::string mrac_knowledge_section() {
+  std::string md = "\n**What each controller is given.** ";
+  for (const ControllerKnowledge& k : controller_knowledge()) {
+    md += fmt::format("{}: ", k.controller);
+    for (size_t i = 0; i < k.needs.size(); ++i) md += (i ? "; " : "") + k.needs[i];
+    md += ". ";
+  }
+  return md + "\n";
+}
+}  // namespace
+
 std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& paper,
                                                       const std::string& md_path,
                                                       const std::string& command) {
@@ -287,6 +301,7 @@ std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& p
   for (const ClaimVerdict& c : paper.claims)
     rows.push_back({c.claim, c.measured, to_string(c.verdict)});
   md += markdown_table({"claim", "measured", "verdict"}, rows);
+  md += mrac_knowledge_section();
   md += "\n## Metrics of every run\n\n";
   rows.clear();
   for (const PaperRun& r : paper.runs) {

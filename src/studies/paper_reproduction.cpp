@@ -9,6 +9,7 @@
 
 #include "ermcsi/core/checks.h"
 #include "ermcsi/core/limits.h"
+#include "ermcsi/studies/mrac_verdict.h"
 #include "ermcsi/tune/thread_pool.h"
 
 namespace ermcsi {
@@ -52,6 +53,14 @@ void add_tracking_runs(std::vector<PaperRun>* runs) {
                            "type 1, α 1e7, β 1e9, ε 0.1, normal limits"));
   runs->push_back(make_run("fig5-type2", "Fig. 5(c)", "paper-normal", ControllerKind::kType2,
                            "type 2, γ 0.01, τ √2, normal limits"));
+  runs->push_back(make_run("fig5-mrac", "(extra)", "paper-normal", ControllerKind::kMrac,
+                           "MRAC (eq. 3): fixed gains from the arm's inertia M(θ(0)), δ laws α "
+                           "1e3, β 100, normal limits"));
+  runs->push_back(make_run("fig5-mrac-half-model", "(extra)", "paper-normal",
+                           ControllerKind::kMrac,
+                           "MRAC with an a-priori model at half the arm's inertia (model scale "
+                           "0.5), normal limits"));
+  runs->back().controller.mrac.model_scale = 0.5;
   runs->push_back(make_run("fig6-pid", "Fig. 6(a)", "paper-strict", ControllerKind::kPid,
                            "PID (same gains, anti-windup on), strict limits 20/7.3 N m"));
   runs->back().controller.anti_windup = true;
@@ -162,6 +171,8 @@ std::vector<ClaimVerdict> judge_paper_claims(const std::vector<PaperRun>& runs) 
     claims.push_back(
         judge_fig9_windup(kind, get("fig9-" + type + "-eps0"), get("fig9-" + type + "-eps01")));
   }
+  claims.push_back(
+      judge_mrac_knowledge(get("fig5-mrac"), get("fig5-mrac-half-model"), get("fig5-type1")));
   return claims;
 }
 

@@ -272,9 +272,9 @@ TEST_CASE("Fig. 9 wind-up: thresholds slope > 0, 2x integrator, 0.3x slope", "[s
   CHECK(v.measured.find("the type2 ε = ε0 = 0 (Fig. 9) run did not complete") != std::string::npos);
 }
 
-TEST_CASE("paper_runs: the 15 runs of Figs. 5-9 with unique ids and the seed", "[studies]") {
+TEST_CASE("paper_runs: the 17 runs of Figs. 5-9 with unique ids and the seed", "[studies]") {
   const std::vector<PaperRun> runs = paper_runs(7);
-  REQUIRE(runs.size() == 15);
+  REQUIRE(runs.size() == 17);
   std::set<std::string> ids;
   for (const PaperRun& r : runs) {
     ids.insert(r.id);
@@ -288,9 +288,9 @@ TEST_CASE("paper_runs: the 15 runs of Figs. 5-9 with unique ids and the seed", "
   CHECK(runs.back().controller.filters.eps0 == 0.1);
 }
 
-TEST_CASE("judge_paper_claims: unsimulated runs give eight not-judged claims", "[studies]") {
+TEST_CASE("judge_paper_claims: unsimulated runs give nine not-judged claims", "[studies]") {
   const std::vector<ClaimVerdict> claims = judge_paper_claims(paper_runs(1));
-  REQUIRE(claims.size() == 8);
+  REQUIRE(claims.size() == 9);
   for (const ClaimVerdict& c : claims) {
     CHECK(c.verdict == Verdict::kNotJudged);
     CHECK(c.measured.find("has no result") != std::string::npos);

@@ -45,8 +45,9 @@ struct PaperReproductionOptions {
   Status Validate() const;
 };
 
-/// The 15 runs of Figs. 5–9 in report order, not yet simulated, with noise seed `seed` and the
-/// PID gains of `options` (pid_normal, pid_strict).
+/// The 17 runs of Figs. 5–9 in report order (the paper's 14, an extra type 2 with γ = 0.01 and
+/// two extra MRAC runs of eq. (3) on Fig. 5's scenario), not yet simulated, with noise seed
+/// `seed` and the PID gains of `options` (pid_normal, pid_strict).
 std::vector<PaperRun> paper_runs(std::uint64_t seed, const PaperReproductionOptions& options = {});
 
 /// The claims judged from `runs` (paper_runs() ids; a missing or failed run gives kNotJudged).
