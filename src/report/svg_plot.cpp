@@ -43,11 +43,6 @@ std::string num(double v) {
   return fmt::format("{:.2f}", v);
 }
 
-std::string tick_label(double v) {
-  if (std::fabs(v) < 1e-12) return "0";
-  return fmt::format("{:g}", v);
-}
-
 // Axis mapping data → pixels, linear or log10.
 struct Axis {
   double lo = 0, hi = 1;  // in transformed units (log10 for log axes)
@@ -220,94 +215,196 @@ std::vector<std::vector<std::pair<double, double>>> clip_run(
   return out;
 }
 
-}  // namespace
+const char* const kSuperscripts[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
 
-std::string render_svg(const Plot& plot) {
-  Range rx, ry;
+// "10⁻¹²" for exponent -12.
+std::string power_of_ten(int e) {
+  std::string s = "10";
+  if (e < 0) s += "⁻";
+  const std::string digits = std::to_string(e < 0 ? -e : e);
+  for (char c : digits) s += kSuperscripts[c - '0'];
+  return s;
+}
+
+// A linear tick value: {:g}, with "e+09" written as "×10⁹" (readable on a report axis).
+std::string linear_label(double v) {
+  if (std::fabs(v) < 1e-12) return "0";
+  std::string g = fmt::format("{:g}", v);
+  const size_t e = g.find('e');
+  if (e == std::string::npos) return g;
+  const int exponent = std::stoi(g.substr(e + 1));
+  const std::string mantissa = g.substr(0, e);
+  return (mantissa == "1" ? "" : mantissa == "-1" ? "-" : mantissa + "×") + power_of_ten(exponent);
+}
+
+// A log-axis tick at m × 10^e (m in 1..9): plain digits for 1e-3 .. 1e4, else m×10ᵉ.
+std::string log_label(int m, int e) {
+  if (e >= -3 && e <= 4) return fmt::format("{:g}", m * std::pow(10.0, e));
+  return (m == 1 ? "" : fmt::format("{}×", m)) + power_of_ten(e);
+}
+
+struct Tick {
+  double at;          // transformed units (log10 for log axes)
+  std::string label;  // empty = grid line only (minor)
+};
+
+std::vector<Tick> axis_ticks(double lo, double hi, bool log) {
+  std::vector<Tick> ticks;
+  if (!log) {
+    for (double t : linear_ticks(lo, hi)) ticks.push_back({t, linear_label(t)});
+    return ticks;
+  }
+  const double span = hi - lo;
+  const int first = static_cast<int>(std::floor(lo + 1e-9)), last = static_cast<int>(std::ceil(hi));
+  const int every = std::max(1, static_cast<int>(std::ceil(span / 10.0)));
+  for (int e = first; e <= last; ++e) {
+    for (int m = 1; m <= 9; ++m) {
+      const double at = e + std::log10(static_cast<double>(m));
+      if (at < lo - 1e-9 || at > hi + 1e-9) continue;
+      if (m == 1) {
+        if ((e - first) % every == 0) ticks.push_back({at, log_label(1, e)});
+      } else if (span <= 6.0) {
+        const bool labelled = span <= 2.0 && (m == 2 || m == 5);
+        ticks.push_back({at, labelled ? log_label(m, e) : std::string()});
+      }
+    }
+  }
+  // Less than a decade and no decade inside: label the ends so the scale can be read.
+  size_t labelled = 0;
+  for (const Tick& t : ticks) labelled += t.label.empty() ? 0 : 1;
+  if (labelled < 2) {
+    ticks.push_back({lo, fmt::format("{:.3g}", std::pow(10.0, lo))});
+    ticks.push_back({hi, fmt::format("{:.3g}", std::pow(10.0, hi))});
+  }
+  return ticks;
+}
+
+std::string dash_attribute(bool dashed, bool dotted) {
+  if (dotted) return " stroke-dasharray=\"1.5,2.5\" stroke-linecap=\"round\"";
+  if (dashed) return " stroke-dasharray=\"6,4\"";
+  return "";
+}
+
+struct LegendEntry {
+  std::string label, color;
+  bool dashed = false, dotted = false, band = false, dot = false;
+};
+
+std::vector<LegendEntry> legend_entries(const Plot& plot, const std::vector<std::string>& colors) {
+  std::vector<LegendEntry> entries;
+  for (size_t i = 0; i < plot.series.size(); ++i) {
+    const PlotSeries& s = plot.series[i];
+    if (!s.label.empty())
+      entries.push_back({s.label, colors[i], s.dashed, s.dotted, false, s.markers});
+  }
+  for (const auto& c : plot.circles)
+    if (!c.label.empty()) entries.push_back({c.label, c.color, true, false, false, false});
+  for (const auto& b : plot.xbands)
+    if (!b.label.empty()) entries.push_back({b.label, b.color, false, false, true, false});
+  return entries;
+}
+
+// Approximate rendered width of `text` at 12 px (UTF-8 continuation bytes do not count).
+double text_width(const std::string& text) {
+  double n = 0;
+  for (unsigned char c : text)
+    if ((c & 0xC0) != 0x80) n += 1;
+  return 6.8 * n;
+}
+
+std::string series_colour(const PlotSeries& s, size_t* auto_index) {
+  if (!s.color.empty()) return s.color;
+  return kPalette[(*auto_index)++ % (sizeof(kPalette) / sizeof(kPalette[0]))];
+}
+
+struct Panel {
+  std::string body;  // SVG elements, in panel pixel coordinates
+  double width = 0, height = 0;
+};
+
+// y range from the points whose x is inside the x limits (all points when none are set).
+void data_ranges(const Plot& plot, Range* rx, Range* ry) {
+  const auto in_x = [&](double x) {
+    return (!plot.x_min || x >= *plot.x_min) && (!plot.x_max || x <= *plot.x_max);
+  };
   for (const auto& s : plot.series) {
     const size_t n = std::min(s.x.size(), s.y.size());
     for (size_t i = 0; i < n; ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
       if (plot.log_x && s.x[i] <= 0) continue;
       if (plot.log_y && s.y[i] <= 0) continue;
-      rx.add(plot.log_x ? std::log10(s.x[i]) : s.x[i]);
-      ry.add(plot.log_y ? std::log10(s.y[i]) : s.y[i]);
+      rx->add(plot.log_x ? std::log10(s.x[i]) : s.x[i]);
+      if (in_x(s.x[i])) ry->add(plot.log_y ? std::log10(s.y[i]) : s.y[i]);
     }
   }
   for (const auto& c : plot.circles) {
     if (plot.log_x || plot.log_y || !std::isfinite(c.r)) continue;
-    rx.add(c.cx - c.r);
-    rx.add(c.cx + c.r);
-    ry.add(c.cy - c.r);
-    ry.add(c.cy + c.r);
+    rx->add(c.cx - c.r);
+    rx->add(c.cx + c.r);
+    ry->add(c.cy - c.r);
+    ry->add(c.cy + c.r);
+  }
+  for (const auto& m : plot.markers) {
+    if ((plot.log_x && !(m.x > 0)) || (plot.log_y && !(m.y > 0))) continue;
+    rx->add(plot.log_x ? std::log10(m.x) : m.x);
+    ry->add(plot.log_y ? std::log10(m.y) : m.y);
   }
   for (double h : plot.hlines)
-    if (!plot.log_y) ry.add(h);
+    if (!plot.log_y) ry->add(h);
   for (double v : plot.vlines)
-    if (!plot.log_x) rx.add(v);
+    if (!plot.log_x) rx->add(v);
+}
 
-  Axis ax, ay;
-  ax.log = plot.log_x;
-  ay.log = plot.log_y;
-  finalize_range(rx, ax.log, plot.x_min, plot.x_max, &ax.lo, &ax.hi);
-  finalize_range(ry, ay.log, plot.y_min, plot.y_max, &ay.lo, &ay.hi);
-  const double w = plot.width, h = plot.height;
-  ax.p0 = kLeft;
-  ax.p1 = w - kRight;
-  ay.p0 = h - kBottom;
-  ay.p1 = kTop;
-  if (plot.equal_aspect && !ax.log && !ay.log) {
-    const double sx = (ax.hi - ax.lo) / (ax.p1 - ax.p0);
-    const double sy = (ay.hi - ay.lo) / (ay.p0 - ay.p1);
-    if (sx > sy) {
-      const double mid = 0.5 * (ay.lo + ay.hi), half = 0.5 * sx * (ay.p0 - ay.p1);
-      ay.lo = mid - half;
-      ay.hi = mid + half;
-    } else {
-      const double mid = 0.5 * (ax.lo + ax.hi), half = 0.5 * sy * (ax.p1 - ax.p0);
-      ax.lo = mid - half;
-      ax.hi = mid + half;
-    }
+void equalize_aspect(Axis* ax, Axis* ay) {
+  const double sx = (ax->hi - ax->lo) / (ax->p1 - ax->p0);
+  const double sy = (ay->hi - ay->lo) / (ay->p0 - ay->p1);
+  if (sx > sy) {
+    const double mid = 0.5 * (ay->lo + ay->hi), half = 0.5 * sx * (ay->p0 - ay->p1);
+    ay->lo = mid - half;
+    ay->hi = mid + half;
+  } else {
+    const double mid = 0.5 * (ax->lo + ax->hi), half = 0.5 * sy * (ax->p1 - ax->p0);
+    ax->lo = mid - half;
+    ax->hi = mid + half;
   }
+}
 
-  std::string svg = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
-      "viewBox=\"0 0 {0} {1}\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"12\">\n"
-      "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      "<defs><clipPath id=\"plot-area\"><rect x=\"{2}\" y=\"{3}\" width=\"{4}\" height=\"{5}\"/>"
-      "</clipPath></defs>\n",
-      num(w), num(h), num(kLeft), num(kTop), num(ax.p1 - ax.p0), num(ay.p0 - ay.p1));
-
-  // Grid and tick labels.
-  auto ticks_for = [](const Axis& a) {
-    if (!a.log) return linear_ticks(a.lo, a.hi);
-    std::vector<double> t;
-    const double first = std::ceil(a.lo - 1e-9), last = std::floor(a.hi + 1e-9);
-    const double every = std::max(1.0, std::ceil((last - first + 1) / 10.0));
-    for (double d = first; d <= last; d += every) t.push_back(d);
-    return t;
-  };
-  for (double t : ticks_for(ax)) {
-    const double px = ax.p0 + (t - ax.lo) / (ax.hi - ax.lo) * (ax.p1 - ax.p0);
-    const std::string label = ax.log ? fmt::format("1e{}", static_cast<int>(t)) : tick_label(t);
-    svg += fmt::format(
-        "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#e0e0e0\"/>"
-        "<text x=\"{0}\" y=\"{3}\" text-anchor=\"middle\">{4}</text>\n",
-        num(px), num(ay.p1), num(ay.p0), num(ay.p0 + 16), escape(label));
+std::string grid_and_frame(const Axis& ax, const Axis& ay) {
+  std::string svg;
+  for (const Tick& t : axis_ticks(ax.lo, ax.hi, ax.log)) {
+    const double px = ax.p0 + (t.at - ax.lo) / (ax.hi - ax.lo) * (ax.p1 - ax.p0);
+    svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"{3}\"/>", num(px),
+                       num(ay.p1), num(ay.p0), t.label.empty() ? "#f0f0f0" : "#e0e0e0");
+    if (!t.label.empty())
+      svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", num(px),
+                         num(ay.p0 + 16), escape(t.label));
+    svg += "\n";
   }
-  for (double t : ticks_for(ay)) {
-    const double py = ay.p0 + (t - ay.lo) / (ay.hi - ay.lo) * (ay.p1 - ay.p0);
-    const std::string label = ay.log ? fmt::format("1e{}", static_cast<int>(t)) : tick_label(t);
-    svg += fmt::format(
-        "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"#e0e0e0\"/>"
-        "<text x=\"{3}\" y=\"{4}\" text-anchor=\"end\">{5}</text>\n",
-        num(ax.p0), num(py), num(ax.p1), num(ax.p0 - 6), num(py + 4), escape(label));
+  for (const Tick& t : axis_ticks(ay.lo, ay.hi, ay.log)) {
+    const double py = ay.p0 + (t.at - ay.lo) / (ay.hi - ay.lo) * (ay.p1 - ay.p0);
+    svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"{3}\"/>",
+                       num(ax.p0), num(py), num(ax.p1), t.label.empty() ? "#f0f0f0" : "#e0e0e0");
+    if (!t.label.empty())
+      svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{}</text>", num(ax.p0 - 6),
+                         num(py + 4), escape(t.label));
+    svg += "\n";
   }
   svg += fmt::format(
       "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>\n",
       num(ax.p0), num(ay.p1), num(ax.p1 - ax.p0), num(ay.p0 - ay.p1));
+  return svg;
+}
 
-  svg += "<g clip-path=\"url(#plot-area)\">\n";
+std::string reference_lines(const Plot& plot, const Axis& ax, const Axis& ay) {
+  std::string svg;
+  for (const auto& b : plot.xbands) {
+    if (!ax.usable(b.lo) || !ax.usable(b.hi) || !(b.hi > b.lo)) continue;
+    const double x0 = std::clamp(ax.pixel(b.lo), ax.p0, ax.p1);
+    const double x1 = std::clamp(ax.pixel(b.hi), ax.p0, ax.p1);
+    svg += fmt::format(
+        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\" fill-opacity=\"{}\"/>\n",
+        num(x0), num(ay.p1), num(x1 - x0), num(ay.p0 - ay.p1), b.color, num(b.opacity));
+  }
   for (double v : plot.hlines) {
     if (!ay.usable(v)) continue;
     svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"#888\" "
@@ -330,25 +427,21 @@ std::string render_svg(const Plot& plot) {
         "stroke=\"{}\" stroke-dasharray=\"5,3\"/>\n",
         num(ax.pixel(c.cx)), num(ay.pixel(c.cy)), num(rx_px), num(ry_px), c.color, c.color);
   }
-  std::vector<std::string> colors;
-  size_t auto_index = 0;
-  for (const auto& s : plot.series) {
-    const std::string color =
-        s.color.empty() ? kPalette[auto_index++ % (sizeof(kPalette) / sizeof(kPalette[0]))]
-                        : s.color;
-    colors.push_back(color);
-    std::vector<double> xs, ys;
-    if (s.step) {
-      staircase(s, &xs, &ys);
-    } else {
-      xs = s.x;
-      ys = s.y;
-    }
-    std::vector<std::vector<std::pair<double, double>>> runs;
-    for (const auto& raw : to_pixels(xs, ys, ax, ay))
-      for (auto& clipped : clip_run(raw, ax.p0 - 2, ax.p1 + 2, ay.p1 - 2, ay.p0 + 2))
-        runs.push_back(std::move(clipped));
-    for (const auto& run : runs) {
+  return svg;
+}
+
+std::string draw_series(const PlotSeries& s, const std::string& color, const Axis& ax,
+                        const Axis& ay) {
+  std::vector<double> xs, ys;
+  if (s.step) {
+    staircase(s, &xs, &ys);
+  } else {
+    xs = s.x;
+    ys = s.y;
+  }
+  std::string svg;
+  for (const auto& raw : to_pixels(xs, ys, ax, ay))
+    for (const auto& run : clip_run(raw, ax.p0 - 2, ax.p1 + 2, ay.p1 - 2, ay.p0 + 2)) {
       if (run.empty()) continue;
       if (s.markers) {
         for (const auto& p : run)
@@ -360,56 +453,164 @@ std::string render_svg(const Plot& plot) {
       std::string d;
       for (size_t i = 0; i < run.size(); ++i)
         d += fmt::format("{}{} {}", i == 0 ? "M" : " L", num(run[i].first), num(run[i].second));
-      svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.4\"{}/>\n", d,
-                         color, s.dashed ? " stroke-dasharray=\"6,4\"" : "");
+      svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{}/>\n", d,
+                         color, num(s.width), dash_attribute(s.dashed, s.dotted));
     }
-  }
-  svg += "</g>\n";
+  return svg;
+}
 
-  // Legend, top right inside the plot area.
-  struct Entry {
-    std::string label, color;
-    bool dashed;
-  };
-  std::vector<Entry> entries;
-  for (size_t i = 0; i < plot.series.size(); ++i)
-    if (!plot.series[i].label.empty())
-      entries.push_back({plot.series[i].label, colors[i], plot.series[i].dashed});
-  for (const auto& c : plot.circles)
-    if (!c.label.empty()) entries.push_back({c.label, c.color, true});
-  if (!entries.empty()) {
-    size_t longest = 0;
-    for (const auto& e : entries) longest = std::max(longest, e.label.size());
-    const double bw = 34 + 6.8 * static_cast<double>(longest);
-    const double bh = 8 + 16 * static_cast<double>(entries.size());
-    const double bx = ax.p1 - bw - 6, by = ay.p1 + 6;
-    svg += fmt::format(
-        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"white\" fill-opacity=\"0.85\" "
-        "stroke=\"#bbb\"/>\n",
-        num(bx), num(by), num(bw), num(bh));
-    for (size_t i = 0; i < entries.size(); ++i) {
-      const double y = by + 14 + 16 * static_cast<double>(i);
+std::string draw_markers(const Plot& plot, const Axis& ax, const Axis& ay) {
+  std::string svg;
+  for (const auto& m : plot.markers) {
+    if (!ax.usable(m.x) || !ay.usable(m.y)) continue;
+    const double px = ax.pixel(m.x), py = ay.pixel(m.y);
+    if (px < ax.p0 || px > ax.p1 || py < ay.p1 || py > ay.p0) continue;
+    svg += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"3\" fill=\"{}\"/>", num(px), num(py),
+                       m.color);
+    if (!m.text.empty())
+      svg += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"{}\">{}</text>",
+                         num(px + 5), num(py - 5), m.color, escape(m.text));
+    svg += "\n";
+  }
+  return svg;
+}
+
+// Legend box of the entries with its top-left corner at (bx, by).
+std::string draw_legend(const std::vector<LegendEntry>& entries, double bx, double by, double bw) {
+  const double bh = 8 + 16 * static_cast<double>(entries.size());
+  std::string svg = fmt::format(
+      "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"white\" fill-opacity=\"0.85\" "
+      "stroke=\"#bbb\"/>\n",
+      num(bx), num(by), num(bw), num(bh));
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const LegendEntry& e = entries[i];
+    const double y = by + 14 + 16 * static_cast<double>(i);
+    if (e.band)
+      svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"20\" height=\"10\" fill=\"{}\" "
+                         "fill-opacity=\"0.3\"/>",
+                         num(bx + 6), num(y - 9), e.color);
+    else if (e.dot)
+      svg += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"3\" fill=\"{}\"/>", num(bx + 16),
+                         num(y - 4), e.color);
+    else
       svg += fmt::format(
-          "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"{3}\" stroke-width=\"2\"{7}/>"
-          "<text x=\"{4}\" y=\"{5}\">{6}</text>\n",
-          num(bx + 6), num(y - 4), num(bx + 26), entries[i].color, num(bx + 30), num(y),
-          escape(entries[i].label), entries[i].dashed ? " stroke-dasharray=\"5,3\"" : "");
-    }
+          "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"{3}\" stroke-width=\"2\"{4}/>",
+          num(bx + 6), num(y - 4), num(bx + 26), e.color, dash_attribute(e.dashed, e.dotted));
+    svg += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", num(bx + 30), num(y),
+                       escape(e.label));
   }
+  return svg;
+}
 
+std::vector<std::string> series_colours(const Plot& plot) {
+  std::vector<std::string> colors;
+  size_t auto_index = 0;
+  for (const auto& s : plot.series) colors.push_back(series_colour(s, &auto_index));
+  return colors;
+}
+
+Panel render_panel(const Plot& plot, const std::string& clip_id) {
+  Range rx, ry;
+  data_ranges(plot, &rx, &ry);
+  const std::vector<std::string> colors = series_colours(plot);
+  const std::vector<LegendEntry> entries =
+      plot.legend == LegendPlacement::kNone ? std::vector<LegendEntry>{}
+                                            : legend_entries(plot, colors);
+  double longest = 0;
+  for (const auto& e : entries) longest = std::max(longest, text_width(e.label));
+  const double legend_w = 34 + longest;
+  const double legend_h = 8 + 16 * static_cast<double>(entries.size());
+  const bool right = !entries.empty() && plot.legend == LegendPlacement::kRight;
+  const bool below = !entries.empty() && plot.legend == LegendPlacement::kBelow;
+  Axis ax, ay;
+  ax.log = plot.log_x;
+  ay.log = plot.log_y;
+  finalize_range(rx, ax.log, plot.x_min, plot.x_max, &ax.lo, &ax.hi);
+  finalize_range(ry, ay.log, plot.y_min, plot.y_max, &ay.lo, &ay.hi);
+  const double w = plot.width, h = plot.height;
+  ax.p0 = kLeft;
+  ax.p1 = std::max(kLeft + 60, w - kRight - (right ? legend_w + 8 : 0.0));
+  ay.p0 = std::max(kTop + 60, h - kBottom - (below ? legend_h + 4 : 0.0));
+  ay.p1 = kTop;
+  if (plot.equal_aspect && !ax.log && !ay.log) equalize_aspect(&ax, &ay);
+
+  Panel out;
+  out.width = w;
+  out.height = h;
+  std::string& svg = out.body;
+  svg += fmt::format("<defs><clipPath id=\"{}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" "
+                     "height=\"{}\"/></clipPath></defs>\n",
+                     clip_id, num(ax.p0), num(ay.p1), num(ax.p1 - ax.p0), num(ay.p0 - ay.p1));
+  svg += grid_and_frame(ax, ay);
+  svg += fmt::format("<g clip-path=\"url(#{})\">\n", clip_id);
+  svg += reference_lines(plot, ax, ay);
+  for (size_t i = 0; i < plot.series.size(); ++i)
+    svg += draw_series(plot.series[i], colors[i], ax, ay);
+  svg += draw_markers(plot, ax, ay);
+  svg += "</g>\n";
+  if (!entries.empty()) {
+    if (right)
+      svg += draw_legend(entries, ax.p1 + 8, ay.p1, legend_w);
+    else if (below)
+      svg += draw_legend(entries, ax.p0, h - legend_h - 4, legend_w);
+    else
+      svg += draw_legend(entries, ax.p1 - legend_w - 6, ay.p1 + 6, legend_w);
+  }
   if (!plot.title.empty())
     svg += fmt::format("<text x=\"{}\" y=\"18\" text-anchor=\"middle\" font-size=\"14\">{}</text>\n",
                        num(0.5 * (ax.p0 + ax.p1)), escape(plot.title));
   if (!plot.x_label.empty())
     svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n",
-                       num(0.5 * (ax.p0 + ax.p1)), num(h - 10), escape(plot.x_label));
+                       num(0.5 * (ax.p0 + ax.p1)), num(ay.p0 + 38), escape(plot.x_label));
   if (!plot.y_label.empty())
     svg += fmt::format(
         "<text x=\"14\" y=\"{0}\" text-anchor=\"middle\" transform=\"rotate(-90 14 {0})\">{1}"
         "</text>\n",
         num(0.5 * (ay.p0 + ay.p1)), escape(plot.y_label));
-  svg += "</svg>\n";
-  return svg;
+  return out;
+}
+
+std::string svg_header(double w, double h) {
+  return fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
+      "viewBox=\"0 0 {0} {1}\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+      num(w), num(h));
+}
+
+}  // namespace
+
+std::string render_svg(const Plot& plot) {
+  const Panel p = render_panel(plot, "plot-area");
+  return svg_header(p.width, p.height) + p.body + "</svg>\n";
+}
+
+std::string render_svg(const Figure& figure) {
+  const int columns = std::max(1, figure.columns);
+  const double title_h = figure.title.empty() ? 0.0 : 26.0;
+  std::vector<Panel> panels;
+  for (size_t i = 0; i < figure.panels.size(); ++i)
+    panels.push_back(render_panel(figure.panels[i], fmt::format("plot-area-{}", i)));
+  double width = 0, y = title_h;
+  std::string body;
+  for (size_t row = 0; row * static_cast<size_t>(columns) < panels.size(); ++row) {
+    double x = 0, row_h = 0;
+    for (size_t k = row * static_cast<size_t>(columns);
+         k < std::min(panels.size(), (row + 1) * static_cast<size_t>(columns)); ++k) {
+      body += fmt::format("<g transform=\"translate({},{})\">\n", num(x), num(y)) + panels[k].body +
+              "</g>\n";
+      x += panels[k].width;
+      row_h = std::max(row_h, panels[k].height);
+    }
+    width = std::max(width, x);
+    y += row_h;
+  }
+  std::string svg = svg_header(width, y);
+  if (!figure.title.empty())
+    svg += fmt::format("<text x=\"{}\" y=\"18\" text-anchor=\"middle\" font-size=\"15\" "
+                       "font-weight=\"bold\">{}</text>\n",
+                       num(0.5 * width), escape(figure.title));
+  return svg + body + "</svg>\n";
 }
 
 }  // namespace ermcsi

@@ -22,6 +22,8 @@ struct PlotSeries {
   bool dashed = false;
   bool step = false;    ///< draw as a zero-order-hold staircase (references, sampled signals)
   bool markers = false; ///< draw a dot at every point (scatter-like)
+  bool dotted = false;  ///< dotted stroke (wins over dashed), e.g. a model output beside r dashed
+  double width = 1.4;   ///< stroke width, pixels
 };
 
 /// A circle in data coordinates (e.g. the OSP disk of a Nyquist plot).
@@ -30,6 +32,25 @@ struct PlotCircle {
   std::string color = "#d62728";
   std::string label;
 };
+
+/// A shaded interval of x (e.g. a frequency band where a condition fails), full plot height.
+struct PlotBand {
+  double lo = 0, hi = 1;  ///< data x values, lo < hi
+  std::string color = "#d62728";
+  std::string label;      ///< legend entry (empty = none)
+  double opacity = 0.12;
+};
+
+/// A labelled point in data coordinates (e.g. a frequency marker on a Nyquist curve).
+struct PlotMarker {
+  double x = 0, y = 0;
+  std::string text;  ///< drawn beside the dot (empty = dot only)
+  std::string color = "#333333";
+};
+
+/// Where the legend goes. Outside placements take room from the data area only when there is at
+/// least one labelled item, so the data are never covered.
+enum class LegendPlacement { kRight, kBelow, kInsideTopRight, kNone };
 
 /// A single-panel plot.
 struct Plot {
@@ -41,10 +62,29 @@ struct Plot {
   std::vector<PlotSeries> series;
   std::vector<PlotCircle> circles;
   std::vector<double> hlines, vlines;  ///< thin grey reference lines at these data values
+  std::vector<PlotBand> xbands;        ///< shaded x intervals, drawn under the series
+  std::vector<PlotMarker> markers;     ///< labelled points, drawn over the series
+  LegendPlacement legend = LegendPlacement::kRight;
+};
+
+/// Panels laid out in a grid (row-major, `columns` per row), e.g. a full run beside a zoom on its
+/// first seconds. Each panel keeps its own width and height, axes and legend; a row is as tall as
+/// its tallest panel.
+struct Figure {
+  std::string title;  ///< above all panels (empty = none)
+  std::vector<Plot> panels;
+  int columns = 2;  ///< panels per row, >= 1
 };
 
 /// Renders the plot as a standalone SVG document. Same Plot → same bytes. Long series are
 /// decimated for size without changing their visible envelope (min/max per pixel column kept).
+/// Linear axes label ticks with {:g} (exponents written ×10ⁿ); log axes label every decade as
+/// 10ⁿ (plain numbers for 1e-3 .. 1e4), add grid lines at 2..9 × 10ⁿ when the axis spans at most
+/// six decades, and label 2 and 5 × 10ⁿ too when it spans at most two. With x_min/x_max set, the y
+/// range is taken from the points inside them (a zoom panel scales to what it shows).
 std::string render_svg(const Plot& plot);
+
+/// The panels of `figure` as one standalone SVG document. Same Figure → same bytes.
+std::string render_svg(const Figure& figure);
 
 }  // namespace ermcsi
