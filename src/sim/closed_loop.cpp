@@ -324,12 +324,16 @@ MetricsAccumulator::MetricsAccumulator(const ClosedLoopModel& model, Trajectory*
   m_.peak_commanded_torque.assign(M, 0.0);
   m_.peak_applied_torque.assign(M, 0.0);
   m_.saturated_fraction.assign(M, 0.0);
+  m_.saturated_time.assign(M, 0.0);
+  m_.torque_variation_rate.assign(M, 0.0);
+  m_.switching_rate.assign(M, 0.0);
   m_.control_effort.assign(M, 0.0);
   m_.max_abs_error.assign(M, 0.0);
   m_.position_limit_time.assign(M, 0.0);
   m_.max_position_limit_excess.assign(M, 0.0);
   sat_time_.assign(M, 0.0);
   outside_time_.assign(M, 0.0);
+  for (size_t i = 0; i < M; ++i) chatter_.emplace_back(model.limits[i]);
   u_.assign(M, 0.0);
   r_.assign(M, 0.0);
   xm_.assign(static_cast<size_t>(model.mn), 0.0);
@@ -384,11 +388,13 @@ void MetricsAccumulator::peaks(const Point& p, const double* y) {
 void MetricsAccumulator::begin_segment(ClosedLoopRun& run, double t, const double* y) {
   evaluate(run, t, y, &left_);
   peaks(left_, y);
+  for (size_t I = 0; I < chatter_.size(); ++I) chatter_[I].begin(t, u_[I]);
 }
 
 void MetricsAccumulator::step(ClosedLoopRun& run, double t, const double* y) {
   evaluate(run, t, y, &right_);
   peaks(right_, y);
+  for (size_t I = 0; I < chatter_.size(); ++I) chatter_[I].step(t, u_[I]);
   const Point& a = left_;
   const Point& b = right_;
   const double h = b.t - a.t, h2 = h * h / 12.0;
@@ -473,6 +479,9 @@ Metrics MetricsAccumulator::finish(ClosedLoopRun& run, const double* y) {
   m_.kf_norm_slope_last_third = least_squares_slope(slope_t_, slope_y_);
   for (size_t i = 0; i < sat_time_.size(); ++i) {
     m_.saturated_fraction[i] = sat_time_[i] / model_.duration;
+    m_.saturated_time[i] = sat_time_[i];
+    m_.torque_variation_rate[i] = chatter_[i].variation_rate(model_.duration);
+    m_.switching_rate[i] = chatter_[i].switching_rate();
     m_.position_limit_time[i] = outside_time_[i];
   }
   return m_;

@@ -141,6 +141,7 @@ class MetricsAccumulator {
   Trajectory* traj_;
   Metrics m_;
   std::vector<double> sat_time_, outside_time_;
+  std::vector<ActuatorChatter> chatter_;  // per joint: torque variation and limit switches
   std::vector<double> slope_t_, slope_y_;
   std::vector<double> u_, r_, xm_;
 };

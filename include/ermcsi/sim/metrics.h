@@ -19,6 +19,14 @@ struct Metrics {
   std::vector<double> peak_commanded_torque;  ///< max |u_i| before saturation, N m
   std::vector<double> peak_applied_torque;    ///< max |sat(u_i)|, N m
   std::vector<double> saturated_fraction;     ///< time with |u_i| >= u_Li / duration, [0, 1]
+  std::vector<double> saturated_time;         ///< time with |u_i| >= u_Li, s
+  /// Chattering (ActuatorChatter): Σ_k |sat(u_i)(t_k) − sat(u_i)(t_{k−1})| over the accepted
+  /// steps / duration, N m/s. A smooth torque varies by a few limits per reference step; a
+  /// relay-like one by 2 u_Li per switch.
+  std::vector<double> torque_variation_rate;
+  /// Sign changes of u_cmd_i − sat(u_i) (the saturation switching from one limit to the other)
+  /// per second of saturated time, 1/s; 0 when never saturated.
+  std::vector<double> switching_rate;
   std::vector<double> control_effort;         ///< ∫ sat(u_i)² dt, N² m² s
   std::vector<double> max_abs_error;          ///< max |θ̄_i − θ_i|, rad
   /// Time θ_i spent outside the robot's position limits [lower_i, upper_i], s (trapezoid rule
@@ -50,6 +58,41 @@ struct SolverStats {
   long saturation_events = 0;
   double wall_seconds = 0.0;
 };
+
+/// Chattering of one actuator with torque limit u_L > 0 (N m), from the commanded torque u at
+/// increasing times. Time saturated: trapezoid rule on the indicator |u| >= u_L within segments;
+/// total variation of sat(u) over every sample, across segments too (a torque jump at an event is
+/// a real change); a switch: the sign of u − sat(u) becoming the opposite of its last non-zero
+/// sign (from one limit to the other, with or without unsaturated time between).
+class ActuatorChatter {
+ public:
+  explicit ActuatorChatter(double limit) : limit_(limit) {}
+  /// First sample of an integration segment (the run's start, or after a restart).
+  void begin(double t, double u);
+  /// The next sample of the segment.
+  void step(double t, double u);
+  double saturated_time() const { return saturated_time_; }  ///< s
+  double total_variation() const { return variation_; }     ///< N m
+  long switches() const { return switches_; }
+  /// total_variation / duration (N m/s) and switches / saturated_time (1/s; 0 if never saturated).
+  double variation_rate(double duration) const;
+  double switching_rate() const;
+
+ private:
+  void sample(double t, double u);
+  double limit_;
+  double t_ = 0.0, saturated_ = 0.0, applied_ = 0.0;
+  bool has_sample_ = false;
+  int last_sign_ = 0;
+  long switches_ = 0;
+  double saturated_time_ = 0.0, variation_ = 0.0;
+};
+
+/// The earliest sample time after which |y_k − y_final| <= band for every later sample k, with
+/// y_final the last sample (band >= 0, in the unit of y): when a gain has settled to within the
+/// band of its final value, s. t[0] when every sample is within the band; the last time when
+/// only the last is (the signal has not settled within the record); NaN for an empty record.
+double settle_time(const std::vector<double>& t, const std::vector<double>& y, double band);
 
 /// Least-squares slope of y over t (0 for fewer than two points).
 double least_squares_slope(const std::vector<double>& t, const std::vector<double>& y);
