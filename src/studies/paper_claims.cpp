@@ -8,6 +8,8 @@
 #include <limits>
 #include <utility>
 
+#include "ermcsi/sim/metrics.h"
+
 namespace ermcsi {
 
 std::string to_string(Verdict verdict) {
@@ -28,6 +30,33 @@ double ClaimVerdict::number(const std::string& name) const {
   for (const ClaimNumber& n : numbers)
     if (n.name == name) return n.value;
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+double iae_against_reference(const SimulationResult& r, int joint) {
+  const Trajectory& tr = r.trajectory;
+  const size_t n = std::min(tr.t.size(), std::min(tr.r.size(), tr.theta.size()));
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (size_t k = 1; k < n; ++k)
+    sum += 0.5 * (tr.t[k] - tr.t[k - 1]) *
+           (std::abs(tr.r[k](joint) - tr.theta[k](joint)) +
+            std::abs(tr.r[k - 1](joint) - tr.theta[k - 1](joint)));
+  return sum;
+}
+
+double gain_settle_time(const SimulationResult& r, int which) {
+  const Trajectory& tr = r.trajectory;
+  const std::vector<Eigen::VectorXd>& g = which == 0 ? tr.kp : tr.kf;
+  const size_t n = std::min(tr.t.size(), g.size());
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  const double band = kGainSettleBand * g[n - 1].norm();  // flattened entries: ‖·‖_F
+  double latest = tr.t[0];
+  std::vector<double> t(tr.t.begin(), tr.t.begin() + static_cast<long>(n)), y(n);
+  for (Eigen::Index e = 0; e < g[0].size(); ++e) {
+    for (size_t k = 0; k < n; ++k) y[k] = g[k](e);
+    latest = std::max(latest, settle_time(t, y, band));
+  }
+  return latest;
 }
 
 double late_sink_theta1(const SimulationResult& r, double t0) {
@@ -94,146 +123,256 @@ Verdict both_or_one(bool a, bool b) {
 
 double iae(const SimulationResult* r, int j) { return r->metrics.iae[static_cast<size_t>(j)]; }
 
-}  // namespace
-
-ClaimVerdict judge_fig5_similarity(const SimulationResult* p, const SimulationResult* a,
-                                   const SimulationResult* b) {
-  ClaimVerdict c =
-      make_claim("Fig. 5: under normal limits PID, type 1 and type 2 perform similarly");
-  if (not_judged({{"PID (Fig. 5(a))", p}, {"type 1 (Fig. 5(b))", a}, {"type 2 (Fig. 5(c))", b}},
-                 &c))
-    return c;
-  c.measured =
-      fmt::format("IAE θ1 (rad s): PID {}, type 1 {}, type 2 {}; θ2: {}, {}, {}", num(iae(p, 0)),
-                  num(iae(a, 0)), num(iae(b, 0)), num(iae(p, 1)), num(iae(a, 1)), num(iae(b, 1)));
-  const double lo = std::min({iae(p, 0), iae(a, 0), iae(b, 0)});
-  const double hi = std::max({iae(p, 0), iae(a, 0), iae(b, 0)});
-  c.verdict = hi <= 2.0 * lo   ? Verdict::kReproduced
-              : hi <= 5.0 * lo ? Verdict::kPartly
-                               : Verdict::kNotReproduced;
-  c.numbers = {{"iae_theta1_pid", iae(p, 0), "rad s"},   {"iae_theta1_type1", iae(a, 0), "rad s"},
-               {"iae_theta1_type2", iae(b, 0), "rad s"}, {"iae_theta2_pid", iae(p, 1), "rad s"},
-               {"iae_theta2_type1", iae(a, 1), "rad s"}, {"iae_theta2_type2", iae(b, 1), "rad s"},
-               {"iae_theta1_min", lo, "rad s"},          {"iae_theta1_max", hi, "rad s"}};
-  return c;
+// Three-level verdict of a "smaller is better" measurement x against two thresholds.
+Verdict below_thresholds(double x, double reproduced_below, double partly_below) {
+  return x < reproduced_below ? Verdict::kReproduced
+         : x < partly_below   ? Verdict::kPartly
+                              : Verdict::kNotReproduced;
 }
 
-ClaimVerdict judge_fig5_coupling(const SimulationResult* a, const SimulationResult* b) {
-  ClaimVerdict c = make_claim(
-      "Fig. 5: no discernible coupling between the links (θ2 undisturbed when θ1 steps and vice "
-      "versa)");
-  if (not_judged({{"type 1 (Fig. 5(b))", a}, {"type 2 (Fig. 5(c))", b}}, &c)) return c;
-  const double ea = a->metrics.max_abs_error[1], eb = b->metrics.max_abs_error[1];
-  c.measured = fmt::format(
-      "max |θ̄2 − θ2|: type 1 {} rad, type 2 {} rad (θ1 steps of 1 rad at t = 0, 1, 2, …)", num(ea),
-      num(eb));
-  const double w = std::max(ea, eb);
-  c.verdict = w < 0.02  ? Verdict::kReproduced
-              : w < 0.1 ? Verdict::kPartly
-                        : Verdict::kNotReproduced;
-  c.numbers = {{"max_error_theta2_type1", ea, "rad"},
-               {"max_error_theta2_type2", eb, "rad"},
-               {"max_error_theta2", w, "rad"}};
-  return c;
+}  // namespace
+
+
+namespace {
+
+const char* const kFig5Names[] = {"PID", "type 1", "type 2"};
+
+}  // namespace
+
+std::vector<ClaimVerdict> judge_fig5_similarity(const SimulationResult* p,
+                                                const SimulationResult* a,
+                                                const SimulationResult* b) {
+  const SimulationResult* runs[] = {p, a, b};
+  std::vector<ClaimVerdict> out;
+  ClaimVerdict all =
+      make_claim("Fig. 5: under normal limits PID, type 1 and type 2 perform similarly");
+  if (not_judged({{"PID (Fig. 5(a))", p}, {"type 1 (Fig. 5(b))", a}, {"type 2 (Fig. 5(c))", b}},
+                 &all)) {
+    for (const char* name : kFig5Names) {
+      out.push_back(all);
+      out.back().controller = name;
+    }
+    return out;
+  }
+  const double lo1 = std::min({iae(p, 0), iae(a, 0), iae(b, 0)});
+  const double lo2 = std::min({iae(p, 1), iae(a, 1), iae(b, 1)});
+  for (int k = 0; k < 3; ++k) {
+    ClaimVerdict c = all;
+    c.controller = kFig5Names[k];
+    const SimulationResult* r = runs[k];
+    const double q1 = iae(r, 0) / lo1, q2 = iae(r, 1) / lo2, q = std::max(q1, q2);
+    c.measured = fmt::format(
+        "IAE θ1 {} rad s ({}x the best, {}), IAE θ2 {} rad s ({}x the best, {})", num(iae(r, 0)),
+        num(q1), num(lo1), num(iae(r, 1)), num(q2), num(lo2));
+    c.test = "IAE of θ1 and of θ2 each at most 2x the smallest of the three controllers: "
+             "reproduced; at most 5x: partly; else not reproduced";
+    c.verdict = q <= 2.0 ? Verdict::kReproduced : q <= 5.0 ? Verdict::kPartly
+                                                           : Verdict::kNotReproduced;
+    c.would_change = c.verdict == Verdict::kReproduced
+                         ? fmt::format("an IAE above 2x the best (θ1 > {} or θ2 > {} rad s)",
+                                       num(2 * lo1), num(2 * lo2))
+                         : fmt::format("both IAEs within 2x the best (θ1 <= {}, θ2 <= {} rad s)",
+                                       num(2 * lo1), num(2 * lo2));
+    c.numbers = {{"iae_theta1", iae(r, 0), "rad s"}, {"iae_theta2", iae(r, 1), "rad s"},
+                 {"ratio_theta1", q1, ""},           {"ratio_theta2", q2, ""},
+                 {"iae_theta1_min", lo1, "rad s"},   {"iae_theta2_min", lo2, "rad s"}};
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<ClaimVerdict> judge_fig5_coupling(const SimulationResult* p, const SimulationResult* a,
+                                              const SimulationResult* b) {
+  const SimulationResult* runs[] = {p, a, b};
+  const char* roles[] = {"PID (Fig. 5(a))", "type 1 (Fig. 5(b))", "type 2 (Fig. 5(c))"};
+  std::vector<ClaimVerdict> out;
+  for (int k = 0; k < 3; ++k) {
+    ClaimVerdict c = make_claim(
+        "Fig. 5: no discernible coupling between the links (θ2 undisturbed when θ1 steps and "
+        "vice versa)");
+    c.controller = kFig5Names[k];
+    if (not_judged({{roles[k], runs[k]}}, &c)) {
+      out.push_back(std::move(c));
+      continue;
+    }
+    const double e = runs[k]->metrics.max_abs_error[1];
+    c.measured = fmt::format("max |θ̄2 − θ2| = {} rad over the run (θ1 steps by 1 rad every 1 s)",
+                             num(e));
+    c.test = "max |θ̄2 − θ2| (an upper bound on the coupling: it includes joint 2's own "
+             "tracking error) below 0.02 rad: reproduced; below 0.1 rad: partly";
+    c.verdict = below_thresholds(e, 0.02, 0.1);
+    c.would_change = c.verdict == Verdict::kReproduced
+                         ? "a θ2 error of 0.02 rad or more"
+                         : "a θ2 error below 0.02 rad (or, to clear a larger bound, a measure "
+                           "of θ2's error restricted to the θ1 steps)";
+    c.numbers = {{"max_error_theta2", e, "rad"}};
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 ClaimVerdict judge_fig6_sink(const SimulationResult* a) {
   ClaimVerdict c = make_claim("Fig. 6(b): with strict limits θ1 sinks below 0 with type 1");
+  c.controller = "type 1";
   if (not_judged({{"type 1 (Fig. 6(b))", a}}, &c)) return c;
   const double sink = a->metrics.max_sink_theta1;
   c.measured = fmt::format("largest θ1 sink while r1 = 0: {} rad", num(sink));
+  c.test = "largest −θ1 while r1 = 0 above 1e-3 rad: reproduced; else not reproduced";
   c.verdict = sink > 1e-3 ? Verdict::kReproduced : Verdict::kNotReproduced;
+  c.would_change = c.verdict == Verdict::kReproduced ? "a sink of at most 1e-3 rad"
+                                                     : "a sink above 1e-3 rad";
   c.numbers = {{"sink_theta1", sink, "rad"}};
   return c;
 }
 
-ClaimVerdict judge_fig6_early_sink(const SimulationResult* a, const SimulationResult* b,
-                                   const SimulationResult* b1) {
-  ClaimVerdict c = make_claim(
-      "Fig. 6(c): type 2 with γ = 0.04 almost prevents the sink; it appears only in the early "
-      "stages of adaptation");
+std::vector<ClaimVerdict> judge_fig6_early_sink(const SimulationResult* a,
+                                                const SimulationResult* b,
+                                                const SimulationResult* b1) {
+  ClaimVerdict prevents =
+      make_claim("Fig. 6(c): type 2 with γ = 0.04 almost prevents the sink");
+  ClaimVerdict early = make_claim(
+      "Fig. 6(c): with type 2 (γ = 0.04) the sink appears only in the early stages of "
+      "adaptation");
+  prevents.controller = early.controller = "type 2 (γ 0.04)";
   if (not_judged({{"type 1 (Fig. 6(b))", a, true},
                   {"type 2 γ 0.04 (Fig. 6(c))", b, true},
                   {"type 2 γ 0.01 (extra)", b1, true}},
-                 &c))
-    return c;
+                 &prevents)) {
+    early.verdict = prevents.verdict;
+    early.measured = prevents.measured;
+    return {prevents, early};
+  }
   constexpr double kLate = 4.0;  // s: "after the early stages of adaptation"
   const double sa = a->metrics.max_sink_theta1, sb = b->metrics.max_sink_theta1,
                sb1 = b1->metrics.max_sink_theta1;
   const double la = late_sink_theta1(*a, kLate), lb = late_sink_theta1(*b, kLate),
                lb1 = late_sink_theta1(*b1, kLate);
-  c.measured = fmt::format(
-      "θ1 sink over the whole run / after t = 4 s: type 1 {} / {} rad, type 2 γ 0.04 {} / {} "
-      "rad, type 2 γ 0.01 {} / {} rad",
-      num(sa), num(la), num(sb), num(lb), num(sb1), num(lb1));
-  const bool early_only = lb < 0.3 * sb;
-  const bool better_than_type1 = lb < 0.5 * la && sb < sa;
-  c.verdict = early_only && better_than_type1 ? Verdict::kReproduced
-              : (early_only || lb < la)       ? Verdict::kPartly
-                                              : Verdict::kNotReproduced;
-  c.numbers = {{"sink_type1", sa, "rad"},       {"late_sink_type1", la, "rad"},
-               {"sink_type2", sb, "rad"},       {"late_sink_type2", lb, "rad"},
-               {"sink_type2_g001", sb1, "rad"}, {"late_sink_type2_g001", lb1, "rad"}};
-  return c;
+  const std::vector<ClaimNumber> numbers = {
+      {"sink_type1", sa, "rad"},       {"late_sink_type1", la, "rad"},
+      {"sink_type2", sb, "rad"},       {"late_sink_type2", lb, "rad"},
+      {"sink_type2_g001", sb1, "rad"}, {"late_sink_type2_g001", lb1, "rad"}};
+  prevents.measured = fmt::format(
+      "largest θ1 sink: type 2 γ 0.04 {} rad, type 1 {} rad: type 2 sinks {} than type 1 "
+      "({}x); type 2 γ 0.01 {} rad",
+      num(sb), num(sa), sb > sa ? "more" : "less", num(sb / sa), num(sb1));
+  prevents.test = "type 2's sink at most 0.25x type 1's: reproduced; below type 1's: partly; "
+                  "else not reproduced";
+  prevents.verdict = sb <= 0.25 * sa ? Verdict::kReproduced
+                     : sb < sa       ? Verdict::kPartly
+                                     : Verdict::kNotReproduced;
+  prevents.would_change =
+      prevents.verdict == Verdict::kNotReproduced
+          ? fmt::format("a type-2 sink below type 1's {} rad", num(sa))
+          : fmt::format("a type-2 sink above 0.25x type 1's ({} rad)", num(0.25 * sa));
+  prevents.numbers = numbers;
+  early.measured = fmt::format(
+      "θ1 sink after t = 4 s / whole run: type 2 γ 0.04 {} / {} rad ({}x), type 1 {} / {} rad, "
+      "type 2 γ 0.01 {} / {} rad",
+      num(lb), num(sb), num(lb / sb), num(la), num(sa), num(lb1), num(sb1));
+  early.test = "sink after t = 4 s below 0.3x the whole run's: reproduced; below 0.6x: partly";
+  early.verdict = below_thresholds(lb / sb, 0.3, 0.6);
+  early.would_change = early.verdict == Verdict::kReproduced
+                           ? fmt::format("a late sink of 0.3x or more ({} rad)", num(0.3 * sb))
+                           : fmt::format("a late sink below 0.3x ({} rad)", num(0.3 * sb));
+  early.numbers = numbers;
+  return {prevents, early};
 }
 
-ClaimVerdict judge_fig7_slower_model(const SimulationResult* p, const SimulationResult* a6,
-                                     const SimulationResult* a, const SimulationResult* b) {
-  ClaimVerdict c = make_claim(
-      "Fig. 7: with t_s = 0.35 s type 1 and 2 improve much and beat the PID of Fig. 6(a)");
-  if (not_judged({{"PID (Fig. 6(a))", p},
-                  {"type 1 (Fig. 6(b))", a6},
-                  {"type 1 (Fig. 7(a))", a},
-                  {"type 2 (Fig. 7(b))", b}},
-                 &c))
-    return c;
-  const double s6 = a6->metrics.max_sink_theta1, s7 = a->metrics.max_sink_theta1;
-  c.measured = fmt::format(
-      "IAE θ1: PID (strict) {}, type 1 t_s 0.3 → 0.35: {} → {}, type 2 (t_s 0.35) {}; sink "
-      "type 1 {} → {} rad",
-      num(iae(p, 0)), num(iae(a6, 0)), num(iae(a, 0)), num(iae(b, 0)), num(s6), num(s7));
-  const bool better = iae(a, 0) < iae(p, 0) && iae(b, 0) < iae(p, 0);
-  const bool improved = iae(a, 0) < iae(a6, 0);
-  c.verdict = both_or_one(better, improved);
-  c.numbers = {
-      {"iae_theta1_pid", iae(p, 0), "rad s"},   {"iae_theta1_type1_fig6", iae(a6, 0), "rad s"},
-      {"iae_theta1_type1", iae(a, 0), "rad s"}, {"iae_theta1_type2", iae(b, 0), "rad s"},
-      {"sink_theta1_type1_fig6", s6, "rad"},    {"sink_theta1_type1", s7, "rad"}};
-  return c;
+std::vector<ClaimVerdict> judge_fig7_slower_model(const SimulationResult* p6,
+                                                  const SimulationResult* p7,
+                                                  const SimulationResult* a6,
+                                                  const SimulationResult* b6,
+                                                  const SimulationResult* a,
+                                                  const SimulationResult* b) {
+  std::vector<ClaimVerdict> out;
+  const SimulationResult* fig6[] = {a6, b6};
+  const SimulationResult* fig7[] = {a, b};
+  const char* names[] = {"type 1", "type 2 (γ 0.01)"};
+  for (int k = 0; k < 2; ++k) {
+    ClaimVerdict c = make_claim(
+        "Fig. 7: with t_s = 0.35 s type 1 and 2 improve much and beat the PID of Fig. 6(a)");
+    c.controller = names[k];
+    if (not_judged({{"PID (Fig. 6(a))", p6, true},
+                    {"PID on t_s = 0.35 s (extra)", p7, true},
+                    {std::string(names[k]) + " (Fig. 6)", fig6[k], true},
+                    {std::string(names[k]) + " (Fig. 7)", fig7[k], true}},
+                   &c)) {
+      out.push_back(std::move(c));
+      continue;
+    }
+    const SimulationResult *r6 = fig6[k], *r = fig7[k];
+    const double s6 = r6->metrics.max_sink_theta1, s7 = r->metrics.max_sink_theta1;
+    const double e6 = iae_against_reference(*r6, 0), e7 = iae_against_reference(*r, 0);
+    const double ep6 = iae_against_reference(*p6, 0), ep7 = iae_against_reference(*p7, 0);
+    c.measured = fmt::format(
+        "same reference model (t_s 0.35 s), IAE θ1 against θ̄: {} {} vs PID {} rad s; against r "
+        "(independent of t_s), t_s 0.3 → 0.35 s: {} → {} rad s (PID {} → {}); θ1 sink {} → {} "
+        "rad. For comparison, the PID of Fig. 6(a) on t_s 0.3 s: IAE θ1 against θ̄ {} rad s",
+        names[k], num(iae(r, 0)), num(iae(p7, 0)), num(e6), num(e7), num(ep6), num(ep7), num(s6),
+        num(s7), num(iae(p6, 0)));
+    const bool improved = s7 <= 0.5 * s6 && e7 < e6;
+    const bool better = iae(r, 0) < iae(p7, 0);
+    c.test = "improved: the θ1 sink at least halves and the IAE of θ1 against r falls from "
+             "t_s 0.3 to 0.35 s; beats the PID: IAE of θ1 against the t_s 0.35 s model below the "
+             "PID's on that model. Both: reproduced; one: partly";
+    c.verdict = both_or_one(improved, better);
+    c.would_change =
+        better ? fmt::format("an IAE θ1 above the PID's {} rad s", num(iae(p7, 0)))
+               : fmt::format("an IAE θ1 below the PID's {} rad s", num(iae(p7, 0)));
+    c.would_change += improved ? "; a sink above half of Fig. 6's" : "; a sink at most half of "
+                                                                     "Fig. 6's and a lower IAE "
+                                                                     "against r";
+    c.numbers = {{"iae_theta1", iae(r, 0), "rad s"},     {"iae_theta1_pid_slow", iae(p7, 0), "rad s"},
+                 {"iae_theta1_pid_fig6", iae(p6, 0), "rad s"}, {"iae_r_theta1", e7, "rad s"},
+                 {"iae_r_theta1_fig6", e6, "rad s"},     {"sink", s7, "rad"},
+                 {"sink_fig6", s6, "rad"}};
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
-ClaimVerdict judge_fig8_noise(const SimulationResult* a5, const SimulationResult* a,
-                              const SimulationResult* b5, const SimulationResult* b) {
-  ClaimVerdict c = make_claim("Fig. 8: both controllers are insensitive to large velocity noise");
-  if (not_judged({{"type 1 noise-free (Fig. 5(b))", a5},
-                  {"type 1 noisy (Fig. 8(a))", a},
-                  {"type 2 noise-free (Fig. 5(c))", b5},
-                  {"type 2 noisy (Fig. 8(b))", b}},
-                 &c))
-    return c;
-  c.measured = fmt::format("IAE θ1 noise-free → noisy: type 1 {} → {}, type 2 {} → {}",
-                           num(iae(a5, 0)), num(iae(a, 0)), num(iae(b5, 0)), num(iae(b, 0)));
-  const double ra = iae(a, 0) / iae(a5, 0), rb = iae(b, 0) / iae(b5, 0);
-  const double worst = std::max(ra, rb);
-  c.verdict = worst < 1.5 ? Verdict::kReproduced
-              : worst < 3 ? Verdict::kPartly
-                          : Verdict::kNotReproduced;
-  c.numbers = {{"iae_theta1_type1_clean", iae(a5, 0), "rad s"},
-               {"iae_theta1_type1_noisy", iae(a, 0), "rad s"},
-               {"iae_theta1_type2_clean", iae(b5, 0), "rad s"},
-               {"iae_theta1_type2_noisy", iae(b, 0), "rad s"},
-               {"ratio_type1", ra, ""},
-               {"ratio_type2", rb, ""},
-               {"ratio", worst, ""}};
-  return c;
+std::vector<ClaimVerdict> judge_fig8_noise(const SimulationResult* a5, const SimulationResult* a,
+                                           const SimulationResult* b5, const SimulationResult* b) {
+  std::vector<ClaimVerdict> out;
+  const SimulationResult* clean[] = {a5, b5};
+  const SimulationResult* noisy[] = {a, b};
+  const char* names[] = {"type 1", "type 2"};
+  const char* figs[][2] = {{"Fig. 5(b)", "Fig. 8(a)"}, {"Fig. 5(c)", "Fig. 8(b)"}};
+  for (int k = 0; k < 2; ++k) {
+    ClaimVerdict c = make_claim("Fig. 8: both controllers are insensitive to large velocity noise");
+    c.controller = names[k];
+    if (not_judged({{fmt::format("{} noise-free ({})", names[k], figs[k][0]), clean[k]},
+                    {fmt::format("{} noisy ({})", names[k], figs[k][1]), noisy[k]}},
+                   &c)) {
+      out.push_back(std::move(c));
+      continue;
+    }
+    const double q = iae(noisy[k], 0) / iae(clean[k], 0);
+    c.measured = fmt::format("IAE θ1 noise-free → noisy: {} → {} rad s ({}x)",
+                             num(iae(clean[k], 0)), num(iae(noisy[k], 0)), num(q));
+    c.test = "noisy / noise-free IAE of θ1 below 1.5: reproduced; below 3: partly";
+    c.verdict = below_thresholds(q, 1.5, 3.0);
+    c.would_change = c.verdict == Verdict::kReproduced ? "a ratio of 1.5 or more"
+                                                       : "a ratio below 1.5";
+    c.numbers = {{"iae_theta1_clean", iae(clean[k], 0), "rad s"},
+                 {"iae_theta1_noisy", iae(noisy[k], 0), "rad s"},
+                 {"ratio", q, ""}};
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 ClaimVerdict judge_fig9_windup(ControllerKind kind, const SimulationResult* z,
                                const SimulationResult* e) {
   const std::string type = to_string(kind);
-  ClaimVerdict c = make_claim(fmt::format(
-      "Fig. 9 ({}): with ε = ε0 = 0 the gains K_F wind up; ε = ε0 = 0.1 suppresses it", type));
-  if (not_judged({{type + " ε = ε0 = 0 (Fig. 9)", z}, {type + " ε = ε0 = 0.1 (Fig. 9)", e}}, &c))
+  ClaimVerdict c = make_claim(
+      "Fig. 9: with ε = ε₀ = 0 the gains K_F wind up; ε = ε₀ = 0.1 suppresses it");
+  c.controller = kind == ControllerKind::kType1 ? "type 1" : kind == ControllerKind::kType2
+                                                                 ? "type 2"
+                                                                 : type;
+  if (not_judged({{c.controller + " ε = ε₀ = 0 (Fig. 9)", z},
+                  {c.controller + " ε = ε₀ = 0.1 (Fig. 9)", e}},
+                 &c))
     return c;
   const Metrics &mz = z->metrics, &me = e->metrics;
   c.measured = fmt::format(
@@ -245,13 +384,47 @@ ClaimVerdict judge_fig9_windup(ControllerKind kind, const SimulationResult* z,
   const bool windup = sz > 0.0 && mz.kf_integrator_norm_final > 2.0 * me.kf_integrator_norm_final;
   // Suppressed: the gain no longer grows (slope at most 30 % of the wind-up slope, or falling).
   const bool suppressed = se < 0.3 * sz;
+  c.test = "wind-up: ε 0 slope of ‖K_F‖ over the last third > 0 and its final integrator part "
+           "> 2x the ε 0.1 run's; suppressed: ε 0.1 slope < 0.3x the ε 0 slope. Both: "
+           "reproduced; one: partly";
   c.verdict = both_or_one(windup, suppressed);
+  c.would_change = fmt::format(
+      "{}; {}", windup ? "a non-positive ε 0 slope or an integrator ratio of 2 or less"
+                       : "a positive ε 0 slope with an integrator ratio above 2",
+      suppressed ? fmt::format("an ε 0.1 slope of {} /s or more", num(0.3 * sz))
+                 : fmt::format("an ε 0.1 slope below {} /s", num(0.3 * sz)));
   c.numbers = {{"slope_eps0", sz, "1/s"},
                {"slope_eps01", se, "1/s"},
                {"kf_final_eps0", mz.kf_norm_final, ""},
                {"kf_final_eps01", me.kf_norm_final, ""},
                {"kf_integrator_eps0", mz.kf_integrator_norm_final, ""},
                {"kf_integrator_eps01", me.kf_integrator_norm_final, ""}};
+  return c;
+}
+
+ClaimVerdict judge_gain_settling(ControllerKind kind, const SimulationResult* e) {
+  ClaimVerdict c = make_claim(
+      "Sec. IV-E: ε = ε₀ = 0.1 ensures that the adaptive gains settle within ~20 s");
+  c.controller = kind == ControllerKind::kType1 ? "type 1" : "type 2";
+  if (not_judged({{c.controller + " ε = ε₀ = 0.1 (Fig. 9)", e, true}}, &c)) return c;
+  if (e->trajectory.kf.empty() || e->trajectory.kp.empty()) {
+    c.measured = "not judged: the run recorded no adaptive gains";
+    return c;
+  }
+  const double kp = gain_settle_time(*e, 0), kf = gain_settle_time(*e, 1);
+  const double T = e->trajectory.t.back();
+  c.measured = fmt::format(
+      "every K_P entry within {} % of ‖K_P(T)‖ of its final value from t = {} s, every K_F "
+      "entry from t = {} s (run length {} s)",
+      num(100 * kGainSettleBand), num(kp), num(kf), num(T));
+  const double worst = std::max(kp, kf);
+  c.test = "latest settle time over the K_P and K_F entries at most 25 s: reproduced; at most "
+           "40 s: partly; else not reproduced (a gain still drifting at the end settles only at T)";
+  c.verdict = worst <= 25.0 ? Verdict::kReproduced : worst <= 40.0 ? Verdict::kPartly
+                                                                   : Verdict::kNotReproduced;
+  c.would_change = c.verdict == Verdict::kReproduced ? "an entry leaving its band after 25 s"
+                                                     : "every entry inside its band by 25 s";
+  c.numbers = {{"settle_kp", kp, "s"}, {"settle_kf", kf, "s"}, {"duration", T, "s"}};
   return c;
 }
 

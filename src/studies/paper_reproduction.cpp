@@ -11,6 +11,7 @@
 #include "ermcsi/core/limits.h"
 #include "ermcsi/studies/mrac_verdict.h"
 #include "ermcsi/tune/thread_pool.h"
+#include "ermcsi/verify/passivity.h"
 
 namespace ermcsi {
 
@@ -30,6 +31,33 @@ const PaperRun* PaperReproduction::find(const std::string& id) const {
   for (const PaperRun& r : runs)
     if (r.id == id) return &r;
   return nullptr;
+}
+
+RunOspVerdict run_osp_verdict(const ControllerSpec& spec) {
+  RunOspVerdict v;
+  if (spec.kind != ControllerKind::kType1 && spec.kind != ControllerKind::kType2) return v;
+  v.type = spec.kind == ControllerKind::kType1 ? FilterType::kType1 : FilterType::kType2;
+  v.parameters = spec.filters;
+  auto pair = paper_filter_pair(v.type, v.parameters);
+  if (!pair) {
+    v.error = pair.message();
+    return v;
+  }
+  auto gp = check_filter(pair->G_P);
+  auto kf = check_filter(kf_path(pair->G_F, v.parameters.eps0));
+  if (!gp || !kf) {
+    v.error = !gp ? gp.message() : kf.message();
+    return v;
+  }
+  v.checked = true;
+  v.gp_osp = gp->osp;
+  v.kf_osp = kf->osp;
+  v.gp_index = gp->output_index.value;
+  v.kf_index = kf->output_index.value;
+  v.gp_reason = gp->reason;
+  v.kf_reason = kf->reason;
+  for (const FrequencyBand& b : gp->negative_real_bands) v.gp_negative_bands.push_back({b.low, b.high});
+  return v;
 }
 
 namespace {
@@ -75,6 +103,10 @@ void add_tracking_runs(std::vector<PaperRun>* runs) {
                            "type 1, strict limits, t_s = 0.35 s"));
   runs->push_back(make_run("fig7-type2", "Fig. 7(b)", "paper-strict-slow", ControllerKind::kType2,
                            "type 2 (γ 0.01), strict limits, t_s = 0.35 s"));
+  runs->push_back(make_run("fig7-pid", "(extra)", "paper-strict-slow", ControllerKind::kPid,
+                           "PID (our gains, anti-windup on), strict limits, t_s = 0.35 s: Fig. 7's "
+                           "reference model, so that IAEs compare like with like"));
+  runs->back().controller.anti_windup = true;
   runs->push_back(make_run("fig8-type1", "Fig. 8(a)", "paper-noise", ControllerKind::kType1,
                            "type 1, velocity noise σ 2/3 rad/s, hold 10 ms, clip ±2"));
   runs->push_back(make_run("fig8-type2", "Fig. 8(b)", "paper-noise", ControllerKind::kType2,
@@ -90,7 +122,8 @@ void add_windup_runs(std::vector<PaperRun>* runs) {
       const std::string type = to_string(kind);
       runs->push_back(make_run(fmt::format("fig9-{}-eps{}", type, e == 0.0 ? "0" : "01"),
                                figures[f++], "paper-windup", kind,
-                               fmt::format("{}, ε = ε0 = {}, noise, 60 s", type, e)));
+                               fmt::format("{}, ε = ε₀ = {}, noise, 60 s",
+                                           kind == ControllerKind::kType1 ? "type 1" : "type 2", e)));
       runs->back().controller.filters.eps = e;
       runs->back().controller.filters.eps0 = e;
     }
@@ -134,13 +167,16 @@ namespace {
 // The PID runs take the gains tuned for their torque-limit regime when there are any.
 void use_tuned_pid(const PaperReproductionOptions& o, std::vector<PaperRun>* runs) {
   for (PaperRun& r : *runs) {
-    const bool normal = r.id == "fig5-pid", strict = r.id == "fig6-pid";
+    const bool normal = r.id == "fig5-pid", strict = r.id == "fig6-pid" || r.id == "fig7-pid";
     const auto& pid = normal ? o.pid_normal : o.pid_strict;
     if ((!normal && !strict) || !pid) continue;
     r.controller = *pid;
-    r.description = fmt::format("PID tuned for the {} limits ({}), {}", normal ? "normal" : "strict",
+    r.description = fmt::format("PID tuned for the {} limits ({}), {}{}", normal ? "normal" : "strict",
                                 normal ? o.pid_normal_source : o.pid_strict_source,
-                                normal ? "30/11 N m" : "20/7.3 N m");
+                                normal ? "30/11 N m" : "20/7.3 N m",
+                                r.id == "fig7-pid" ? ", t_s = 0.35 s: Fig. 7's reference model, so "
+                                                     "that IAEs compare like with like"
+                                                   : "");
   }
 }
 }  // namespace
@@ -151,26 +187,31 @@ std::vector<PaperRun> paper_runs(std::uint64_t seed, const PaperReproductionOpti
   add_windup_runs(&runs);
   use_tuned_pid(options, &runs);
   for (PaperRun& r : runs) r.scenario.noise.seed = seed;
+  for (PaperRun& r : runs) r.osp = run_osp_verdict(r.controller);
   return runs;
 }
 
 std::vector<ClaimVerdict> judge_paper_claims(const std::vector<PaperRun>& runs) {
   const auto get = [&](const std::string& id) { return result_of(runs, id); };
   std::vector<ClaimVerdict> claims;
-  claims.push_back(judge_fig5_similarity(get("fig5-pid"), get("fig5-type1"), get("fig5-type2")));
-  claims.push_back(judge_fig5_coupling(get("fig5-type1"), get("fig5-type2")));
+  const auto add = [&](std::vector<ClaimVerdict> v) {
+    for (ClaimVerdict& c : v) claims.push_back(std::move(c));
+  };
+  add(judge_fig5_similarity(get("fig5-pid"), get("fig5-type1"), get("fig5-type2")));
+  add(judge_fig5_coupling(get("fig5-pid"), get("fig5-type1"), get("fig5-type2")));
   claims.push_back(judge_fig6_sink(get("fig6-type1")));
-  claims.push_back(
-      judge_fig6_early_sink(get("fig6-type1"), get("fig6-type2"), get("fig6-type2-g001")));
-  claims.push_back(judge_fig7_slower_model(get("fig6-pid"), get("fig6-type1"), get("fig7-type1"),
-                                           get("fig7-type2")));
-  claims.push_back(
-      judge_fig8_noise(get("fig5-type1"), get("fig8-type1"), get("fig5-type2"), get("fig8-type2")));
+  add(judge_fig6_early_sink(get("fig6-type1"), get("fig6-type2"), get("fig6-type2-g001")));
+  // Fig. 7's type 2 runs at γ 0.01, so its Fig. 6 counterpart is the γ 0.01 extra run.
+  add(judge_fig7_slower_model(get("fig6-pid"), get("fig7-pid"), get("fig6-type1"),
+                              get("fig6-type2-g001"), get("fig7-type1"), get("fig7-type2")));
+  add(judge_fig8_noise(get("fig5-type1"), get("fig8-type1"), get("fig5-type2"), get("fig8-type2")));
   for (ControllerKind kind : {ControllerKind::kType1, ControllerKind::kType2}) {
     const std::string type = to_string(kind);
     claims.push_back(
         judge_fig9_windup(kind, get("fig9-" + type + "-eps0"), get("fig9-" + type + "-eps01")));
   }
+  for (ControllerKind kind : {ControllerKind::kType1, ControllerKind::kType2})
+    claims.push_back(judge_gain_settling(kind, get("fig9-" + to_string(kind) + "-eps01")));
   claims.push_back(
       judge_mrac_knowledge(get("fig5-mrac"), get("fig5-mrac-half-model"), get("fig5-type1")));
   return claims;

@@ -32,24 +32,34 @@ struct ClaimNumber {
 
 struct ClaimVerdict {
   std::string claim;  ///< the paper's statement
+  /// The controller the verdict is about ("PID", "type 1", "type 2 (γ 0.04)", …); empty when
+  /// the claim compares runs of one controller only or is about the whole figure.
+  std::string controller;
   Verdict verdict = Verdict::kNotJudged;
   std::string measured;  ///< the evidence (numbers from the runs), or why it was not judged
+  std::string test;      ///< the rule that decided the verdict, with its thresholds
+  std::string would_change;  ///< what measurement would move the verdict to another one
   std::vector<ClaimNumber> numbers;  ///< empty when kNotJudged
   /// The value of the number called `name`; NaN when there is none.
   double number(const std::string& name) const;
 };
 
-/// Fig. 5: under normal limits PID, type 1 and type 2 perform similarly. Reproduced when the
-/// largest IAE of θ1 is at most 2x the smallest, partly at most 5x.
-/// Numbers: iae_theta1_{pid,type1,type2}, iae_theta2_{pid,type1,type2} (rad s),
-/// iae_theta1_min, iae_theta1_max (rad s).
-ClaimVerdict judge_fig5_similarity(const SimulationResult* pid, const SimulationResult* type1,
-                                   const SimulationResult* type2);
+/// Fig. 5: under normal limits PID, type 1 and type 2 perform similarly; one verdict per
+/// controller (PID, type 1, type 2 in that order). With q_j = the controller's IAE of θj over the
+/// smallest of the three: reproduced when q_1 and q_2 are at most 2, partly at most 5.
+/// Numbers: iae_theta1, iae_theta2 (rad s), ratio_theta1, ratio_theta2, iae_theta1_min,
+/// iae_theta2_min (rad s).
+std::vector<ClaimVerdict> judge_fig5_similarity(const SimulationResult* pid,
+                                                const SimulationResult* type1,
+                                                const SimulationResult* type2);
 
-/// Fig. 5: no discernible coupling between the links (θ2 undisturbed by the θ1 steps).
-/// Reproduced when the larger max |θ̄2 − θ2| of the two runs is below 0.02 rad, partly below
-/// 0.1 rad. Numbers: max_error_theta2_{type1,type2}, max_error_theta2 (the larger; rad).
-ClaimVerdict judge_fig5_coupling(const SimulationResult* type1, const SimulationResult* type2);
+/// Fig. 5: no discernible coupling between the links (θ2 undisturbed by the θ1 steps); one
+/// verdict per controller (PID, type 1, type 2). The test bounds the coupling from above by
+/// max_t |θ̄2 − θ2| (it includes joint 2's own tracking error): reproduced below 0.02 rad,
+/// partly below 0.1 rad. Numbers: max_error_theta2 (rad).
+std::vector<ClaimVerdict> judge_fig5_coupling(const SimulationResult* pid,
+                                              const SimulationResult* type1,
+                                              const SimulationResult* type2);
 
 /// Fig. 6(b): with strict limits θ1 sinks below 0 with type 1. Reproduced when the largest
 /// −θ1 while r1 = 0 exceeds 1e-3 rad, else not reproduced. Numbers: sink_theta1 (rad).
@@ -58,32 +68,42 @@ ClaimVerdict judge_fig6_sink(const SimulationResult* type1);
 /// The largest −θ1 while r1 <= 0 at t >= t0 (s) on the recorded trajectory, rad (0 if none).
 double late_sink_theta1(const SimulationResult& result, double t0);
 
-/// Fig. 6(c): type 2 with γ = 0.04 almost prevents the sink; it appears only early in the
-/// adaptation. With s = whole-run sink and l = sink after t = 4 s (late_sink_theta1):
-/// early only when l(γ 0.04) < 0.3 s(γ 0.04); better than type 1 when l(γ 0.04) < 0.5 l(type 1)
-/// and s(γ 0.04) < s(type 1). Reproduced when both, partly when early only or l(γ 0.04) <
-/// l(type 1). Needs the recorded trajectories. Numbers: sink_{type1,type2,type2_g001} and
+/// ∫_0^T |r_j − θ_j| dt on the recorded trajectory (trapezoid rule), rad s: the tracking error
+/// against the square-wave reference itself, which does not depend on the reference model (so
+/// runs with different t_s compare like with like). NaN without a trajectory.
+double iae_against_reference(const SimulationResult& result, int joint);
+
+/// Fig. 6(c), two verdicts on type 2 with γ = 0.04, with s = whole-run sink and l = sink after
+/// t = 4 s (late_sink_theta1). [0] "almost prevents the sink": reproduced when s(type 2) <=
+/// 0.25 s(type 1), partly when s(type 2) < s(type 1), else not reproduced. [1] "it appears only
+/// in the early stages": reproduced when l(type 2) < 0.3 s(type 2), partly below 0.6 s(type 2).
+/// Needs the recorded trajectories. Numbers: sink_{type1,type2,type2_g001} and
 /// late_sink_{type1,type2,type2_g001} (rad).
-ClaimVerdict judge_fig6_early_sink(const SimulationResult* type1,
-                                   const SimulationResult* type2_gamma004,
-                                   const SimulationResult* type2_gamma001);
+std::vector<ClaimVerdict> judge_fig6_early_sink(const SimulationResult* type1,
+                                                const SimulationResult* type2_gamma004,
+                                                const SimulationResult* type2_gamma001);
 
-/// Fig. 7: with t_s = 0.35 s type 1 and 2 improve much and beat the PID of Fig. 6(a). Better:
-/// both IAE θ1 of Fig. 7 below the PID's; improved: type 1's IAE θ1 below its Fig. 6(b) value.
-/// Reproduced when both, partly when one. Numbers: iae_theta1_{pid,type1_fig6,type1,type2}
-/// (rad s), sink_theta1_{type1_fig6,type1} (rad).
-ClaimVerdict judge_fig7_slower_model(const SimulationResult* pid_strict,
-                                     const SimulationResult* type1_fig6,
-                                     const SimulationResult* type1, const SimulationResult* type2);
+/// Fig. 7: with t_s = 0.35 s type 1 and 2 improve much and beat the PID of Fig. 6(a); one
+/// verdict per controller (type 1, type 2). Improved: the θ1 sink at least halves from Fig. 6
+/// and the IAE of θ1 against r (iae_against_reference) falls. Beats the PID: its IAE of θ1
+/// against the same t_s = 0.35 s model is below the PID's on that model (`pid_slow`, tuned for
+/// the strict limits). Reproduced when both, partly when one. The PID of Fig. 6(a) on t_s = 0.3 s
+/// (`pid_strict`) is quoted beside. Numbers: iae_theta1, iae_theta1_pid_slow,
+/// iae_theta1_pid_fig6 (rad s), iae_r_theta1, iae_r_theta1_fig6 (rad s), sink, sink_fig6 (rad).
+std::vector<ClaimVerdict> judge_fig7_slower_model(const SimulationResult* pid_strict,
+                                                  const SimulationResult* pid_slow,
+                                                  const SimulationResult* type1_fig6,
+                                                  const SimulationResult* type2_fig6,
+                                                  const SimulationResult* type1,
+                                                  const SimulationResult* type2);
 
-/// Fig. 8: both controllers are insensitive to large velocity noise. With the ratios noisy /
-/// noise-free IAE θ1 (Fig. 8 / Fig. 5): reproduced when the larger is below 1.5, partly below 3.
-/// Numbers: iae_theta1_{type1_clean,type1_noisy,type2_clean,type2_noisy} (rad s),
-/// ratio_type1, ratio_type2, ratio (the larger).
-ClaimVerdict judge_fig8_noise(const SimulationResult* type1_clean,
-                              const SimulationResult* type1_noisy,
-                              const SimulationResult* type2_clean,
-                              const SimulationResult* type2_noisy);
+/// Fig. 8: both controllers are insensitive to large velocity noise; one verdict per controller
+/// (type 1, type 2). With the ratio noisy / noise-free IAE θ1 (Fig. 8 / Fig. 5): reproduced when
+/// below 1.5, partly below 3. Numbers: iae_theta1_clean, iae_theta1_noisy (rad s), ratio.
+std::vector<ClaimVerdict> judge_fig8_noise(const SimulationResult* type1_clean,
+                                           const SimulationResult* type1_noisy,
+                                           const SimulationResult* type2_clean,
+                                           const SimulationResult* type2_noisy);
 
 /// Fig. 9(a)–(d) for one controller `kind` (type 1 or 2): with ε = ε0 = 0 the gains K_F wind
 /// up; ε = ε0 = 0.1 suppresses it. Wind-up: the ε 0 run's ‖K_F‖ slope over the last third is
@@ -93,5 +113,19 @@ ClaimVerdict judge_fig8_noise(const SimulationResult* type1_clean,
 /// kf_integrator_eps01.
 ClaimVerdict judge_fig9_windup(ControllerKind kind, const SimulationResult* eps0,
                                const SimulationResult* eps01);
+
+/// Band of the gain settle time: each entry of K within this fraction of ‖K(T)‖_F of its final
+/// value (a per-entry relative band would demand an arbitrarily tight band of entries near 0).
+constexpr double kGainSettleBand = 0.05;
+
+/// The latest settle time (settle_time, sim/metrics.h) over the entries of the recorded K_P
+/// (`which` = 0) or K_F (1), with band kGainSettleBand ‖K(T)‖_F, s; NaN without the gains.
+double gain_settle_time(const SimulationResult& result, int which);
+
+/// Section IV-E after Fig. 9: "ε0 = ε = 0.1 ensures the adaptive gains settle within ~20 s",
+/// on the ε = ε0 = 0.1 run of `kind`. Reproduced when every K_P and K_F entry settles
+/// (gain_settle_time) by 25 s, partly by 40 s, else not reproduced. Numbers: settle_kp,
+/// settle_kf (s), duration (s).
+ClaimVerdict judge_gain_settling(ControllerKind kind, const SimulationResult* eps01);
 
 }  // namespace ermcsi

@@ -10,8 +10,28 @@
 #include "ermcsi/core/status.h"
 #include "ermcsi/sim/simulator.h"
 #include "ermcsi/studies/paper_claims.h"
+#include "ermcsi/verify/paper_filters.h"
 
 namespace ermcsi {
+
+/// The exact OSP verdict (verify/passivity.h, as in reports/paper/filters-*.md) of the filters
+/// of one run's own (α, β, γ, ε, ε0): the Proposition's stability guarantee needs both G_P and
+/// the K_F path (1/(q+ε0)) G_F OSP.
+struct RunOspVerdict {
+  bool checked = false;  ///< false for controllers without the paper's filters (PID)
+  FilterType type = FilterType::kType1;
+  FilterParameters parameters;
+  bool gp_osp = false, kf_osp = false;
+  double gp_index = 0.0, kf_index = 0.0;  ///< ρ* = inf Re[1/G(jω)]; −inf when unbounded below
+  std::string gp_reason, kf_reason;       ///< one line each, from the verifier
+  /// G_P's bands with Re G_P(jω) < 0, rad/s (`high` may be inf).
+  std::vector<std::pair<double, double>> gp_negative_bands;
+  std::string error;  ///< why the check failed (then checked is false)
+  bool osp() const { return checked && gp_osp && kf_osp; }
+};
+
+/// The verdict for `spec` (type 1 and type 2 only; other kinds give checked = false).
+RunOspVerdict run_osp_verdict(const ControllerSpec& spec);
 
 struct PaperRun {
   std::string id;      ///< file-name friendly, e.g. "fig5-type2"
@@ -23,6 +43,7 @@ struct PaperRun {
   SimulationResult result;
   bool simulated = false;  ///< the simulator returned a result (false: it returned an error)
   std::string error;       ///< why the run failed (error, divergence, limit), empty when completed
+  RunOspVerdict osp;       ///< the filter verdict of this run's parameters
 };
 
 struct PaperReproduction {
@@ -45,9 +66,10 @@ struct PaperReproductionOptions {
   Status Validate() const;
 };
 
-/// The 17 runs of Figs. 5–9 in report order (the paper's 14, an extra type 2 with γ = 0.01 and
-/// two extra MRAC runs of eq. (3) on Fig. 5's scenario), not yet simulated, with noise seed
-/// `seed` and the PID gains of `options` (pid_normal, pid_strict).
+/// The 18 runs of Figs. 5–9 in report order (the paper's 14 and the extras: type 2 at γ 0.01 under
+/// strict limits, the PID on the t_s 0.35 s model of Fig. 7, and two MRAC runs of eq. (3) on Fig. 5's
+/// scenario), not yet simulated, with noise seed `seed` and the PID gains of `options`
+/// (pid_normal, pid_strict).
 std::vector<PaperRun> paper_runs(std::uint64_t seed, const PaperReproductionOptions& options = {});
 
 /// The claims judged from `runs` (paper_runs() ids; a missing or failed run gives kNotJudged).
