@@ -237,9 +237,10 @@ std::string linear_label(double v) {
   return (mantissa == "1" ? "" : mantissa == "-1" ? "-" : mantissa + "×") + power_of_ten(exponent);
 }
 
-// A log-axis tick at m × 10^e (m in 1..9): plain digits for 1e-3 .. 1e4, else m×10ᵉ.
-std::string log_label(int m, int e) {
-  if (e >= -3 && e <= 4) return fmt::format("{:g}", m * std::pow(10.0, e));
+// A log-axis tick at m × 10^e (m in 1..9): plain digits when the whole axis lies within
+// 1e-3 .. 1e4 (`plain`), else m×10ᵉ, so one axis never mixes the two styles.
+std::string log_label(int m, int e, bool plain) {
+  if (plain) return fmt::format("{:g}", m * std::pow(10.0, e));
   return (m == 1 ? "" : fmt::format("{}×", m)) + power_of_ten(e);
 }
 
@@ -257,15 +258,16 @@ std::vector<Tick> axis_ticks(double lo, double hi, bool log) {
   const double span = hi - lo;
   const int first = static_cast<int>(std::floor(lo + 1e-9)), last = static_cast<int>(std::ceil(hi));
   const int every = std::max(1, static_cast<int>(std::ceil(span / 10.0)));
+  const bool plain = first >= -3 && last <= 4;
   for (int e = first; e <= last; ++e) {
     for (int m = 1; m <= 9; ++m) {
       const double at = e + std::log10(static_cast<double>(m));
       if (at < lo - 1e-9 || at > hi + 1e-9) continue;
       if (m == 1) {
-        if ((e - first) % every == 0) ticks.push_back({at, log_label(1, e)});
+        if ((e - first) % every == 0) ticks.push_back({at, log_label(1, e, plain)});
       } else if (span <= 6.0) {
         const bool labelled = span <= 2.0 && (m == 2 || m == 5);
-        ticks.push_back({at, labelled ? log_label(m, e) : std::string()});
+        ticks.push_back({at, labelled ? log_label(m, e, plain) : std::string()});
       }
     }
   }

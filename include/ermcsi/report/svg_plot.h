@@ -79,7 +79,7 @@ struct Figure {
 /// Renders the plot as a standalone SVG document. Same Plot → same bytes. Long series are
 /// decimated for size without changing their visible envelope (min/max per pixel column kept).
 /// Linear axes label ticks with {:g} (exponents written ×10ⁿ); log axes label every decade as
-/// 10ⁿ (plain numbers for 1e-3 .. 1e4), add grid lines at 2..9 × 10ⁿ when the axis spans at most
+/// 10ⁿ (plain numbers when the whole axis lies within 1e-3 .. 1e4), add grid lines at 2..9 × 10ⁿ when the axis spans at most
 /// six decades, and label 2 and 5 × 10ⁿ too when it spans at most two. With x_min/x_max set, the y
 /// range is taken from the points inside them (a zoom panel scales to what it shows).
 std::string render_svg(const Plot& plot);
