@@ -44,12 +44,12 @@ double iae_against_reference(const SimulationResult& r, int joint) {
   return sum;
 }
 
-double gain_settle_time(const SimulationResult& r, int which) {
+double gain_settle_time(const SimulationResult& r, int which, double band_fraction) {
   const Trajectory& tr = r.trajectory;
-  const std::vector<Eigen::VectorXd>& g = which == 0 ? tr.kp : tr.kf;
+  const std::vector<Eigen::VectorXd>& g = which == 0 ? tr.kp : which == 1 ? tr.kf : tr.kf_dynamic;
   const size_t n = std::min(tr.t.size(), g.size());
   if (n == 0) return std::numeric_limits<double>::quiet_NaN();
-  const double band = kGainSettleBand * g[n - 1].norm();  // flattened entries: ‖·‖_F
+  const double band = band_fraction * g[n - 1].norm();  // flattened entries: ‖·‖_F
   double latest = tr.t[0];
   std::vector<double> t(tr.t.begin(), tr.t.begin() + static_cast<long>(n)), y(n);
   for (Eigen::Index e = 0; e < g[0].size(); ++e) {
@@ -311,14 +311,16 @@ std::vector<ClaimVerdict> judge_fig7_slower_model(const SimulationResult* p6,
         names[k], num(iae(r, 0)), num(iae(p7, 0)), num(e6), num(e7), num(ep6), num(ep7), num(s6),
         num(s7), num(iae(p6, 0)));
     const bool improved = s7 <= 0.5 * s6 && e7 < e6;
-    const bool better = iae(r, 0) < iae(p7, 0);
+    // "Beat" needs a margin: a few per cent is within what a re-tuning of either moves.
+    const bool better = iae(r, 0) <= 0.95 * iae(p7, 0);
     c.test = "improved: the θ1 sink at least halves and the IAE of θ1 against r falls from "
-             "t_s 0.3 to 0.35 s; beats the PID: IAE of θ1 against the t_s 0.35 s model below the "
-             "PID's on that model. Both: reproduced; one: partly";
+             "t_s 0.3 to 0.35 s; beats the PID: IAE of θ1 against the t_s 0.35 s model at most "
+             "0.95x the PID's on that model. Both: reproduced; one: partly";
     c.verdict = both_or_one(improved, better);
     c.would_change =
-        better ? fmt::format("an IAE θ1 above the PID's {} rad s", num(iae(p7, 0)))
-               : fmt::format("an IAE θ1 below the PID's {} rad s", num(iae(p7, 0)));
+        better ? fmt::format("an IAE θ1 above 0.95x the PID's ({} rad s)", num(0.95 * iae(p7, 0)))
+               : fmt::format("an IAE θ1 at most 0.95x the PID's ({} rad s)",
+                             num(0.95 * iae(p7, 0)));
     c.would_change += improved ? "; a sink above half of Fig. 6's" : "; a sink at most half of "
                                                                      "Fig. 6's and a lower IAE "
                                                                      "against r";
@@ -407,24 +409,36 @@ ClaimVerdict judge_gain_settling(ControllerKind kind, const SimulationResult* e)
       "Sec. IV-E: ε = ε₀ = 0.1 ensures that the adaptive gains settle within ~20 s");
   c.controller = kind == ControllerKind::kType1 ? "type 1" : "type 2";
   if (not_judged({{c.controller + " ε = ε₀ = 0.1 (Fig. 9)", e, true}}, &c)) return c;
-  if (e->trajectory.kf.empty() || e->trajectory.kp.empty()) {
+  if (e->trajectory.kf_dynamic.empty() || e->trajectory.kp.empty()) {
     c.measured = "not judged: the run recorded no adaptive gains";
     return c;
   }
-  const double kp = gain_settle_time(*e, 0), kf = gain_settle_time(*e, 1);
+  const double ki = gain_settle_time(*e, 2), kf = gain_settle_time(*e, 1),
+               kp = gain_settle_time(*e, 0), wide = gain_settle_time(*e, 2, kGainSettleWideBand);
   const double T = e->trajectory.t.back();
   c.measured = fmt::format(
-      "every K_P entry within {} % of ‖K_P(T)‖ of its final value from t = {} s, every K_F "
-      "entry from t = {} s (run length {} s)",
-      num(100 * kGainSettleBand), num(kp), num(kf), num(T));
-  const double worst = std::max(kp, kf);
-  c.test = "latest settle time over the K_P and K_F entries at most 25 s: reproduced; at most "
-           "40 s: partly; else not reproduced (a gain still drifting at the end settles only at T)";
-  c.verdict = worst <= 25.0 ? Verdict::kReproduced : worst <= 40.0 ? Verdict::kPartly
-                                                                   : Verdict::kNotReproduced;
-  c.would_change = c.verdict == Verdict::kReproduced ? "an entry leaving its band after 25 s"
-                                                     : "every entry inside its band by 25 s";
-  c.numbers = {{"settle_kp", kp, "s"}, {"settle_kf", kf, "s"}, {"duration", T, "s"}};
+      "every entry within {} % of ‖·(T)‖_F of its final value from t = {} s for the integrator "
+      "part of K_F (within {} % from t = {} s); from {} s for the whole K_F and {} s for K_P, "
+      "whose proportional part β y_E sᵀ follows the measurement noise at every instant (run "
+      "length {} s)",
+      num(100 * kGainSettleBand), num(ki), num(100 * kGainSettleWideBand), num(wide), num(kf),
+      num(kp), num(T));
+  c.test = "latest settle time over the entries of K_F's integrator part (the adapted, wind-up "
+           "prone part) in the 5 % band at most 25 s: reproduced; in the 25 % band by 25 s or the "
+           "5 % band by 40 s: partly; else not reproduced (a gain still moving at the end "
+           "settles only at T)";
+  c.verdict = ki <= 25.0                      ? Verdict::kReproduced
+              : (wide <= 25.0 || ki <= 40.0) ? Verdict::kPartly
+                                             : Verdict::kNotReproduced;
+  c.would_change = c.verdict == Verdict::kReproduced
+                       ? "an entry leaving its 5 % band after 25 s"
+                       : c.verdict == Verdict::kPartly
+                             ? "every entry inside its 5 % band by 25 s (reproduced), or outside "
+                               "the 25 % band after 25 s (not reproduced)"
+                             : "every entry inside its 25 % band by 25 s";
+  c.numbers = {{"settle_kf_integrator", ki, "s"}, {"settle_kf_integrator_wide", wide, "s"},
+               {"settle_kf", kf, "s"},            {"settle_kp", kp, "s"},
+               {"duration", T, "s"}};
   return c;
 }
 

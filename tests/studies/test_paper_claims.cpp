@@ -260,6 +260,8 @@ TEST_CASE("Fig. 7: same reference model for the PID, improvement against r and t
   CHECK(v[0].number("iae_theta1_pid_slow") == 2.5);
   CHECK(v[0].number("iae_theta1_pid_fig6") == 2.96);
   CHECK(judge(0.4, 0.2, 0.602, 0.0473, 2.5, 2.5)[0].verdict == Verdict::kPartly);  // = PID
+  CHECK(judge(0.4, 0.2, 0.602, 0.0473, 2.38, 2.5)[0].verdict == Verdict::kPartly);  // > 0.95x
+  CHECK(judge(0.4, 0.2, 0.602, 0.0473, 2.37, 2.5)[0].verdict == Verdict::kReproduced);
   CHECK(judge(0.4, 0.2, 0.602, 0.302, 2.0, 2.5)[0].verdict == Verdict::kPartly);  // sink > half
   CHECK(judge(0.2, 0.2, 0.602, 0.1, 2.0, 2.5)[0].verdict == Verdict::kPartly);  // IAE(r) equal
   CHECK(judge(0.2, 0.2, 0.602, 0.5, 3.0, 2.5)[0].verdict == Verdict::kNotReproduced);
@@ -388,22 +390,44 @@ TEST_CASE("gain settling: latest entry settle time, thresholds 25 s and 40 s", "
     for (int k = 0; k <= 600; ++k) {
       const double t = k / 10.0;
       r.trajectory.t.push_back(t);
-      r.trajectory.kf.push_back(Eigen::Vector2d(t < t_settle ? 100.0 : 1000.0, 1000.0));
-      r.trajectory.kp.push_back(Eigen::Vector2d(1.0, 2.0));
+      r.trajectory.kf_dynamic.push_back(
+          Eigen::Vector2d(t < t_settle ? 100.0 : 1000.0, 1000.0));
+      r.trajectory.kf.push_back(Eigen::Vector2d(1.0, 2.0));
+      r.trajectory.kp.push_back(Eigen::Vector2d(k % 2 == 0 ? 1.0 : -1.0, 2.0));  // noise-like
     }
     return judge_gain_settling(ControllerKind::kType1, &r);
   };
   const ClaimVerdict v = judge(20.0);
   CHECK(v.controller == "type 1");
-  CHECK(v.number("settle_kf") == Approx(20.0));
-  CHECK(v.number("settle_kp") == 0.0);
+  CHECK(v.number("settle_kf_integrator") == Approx(20.0));
+  CHECK(v.number("settle_kf") == 0.0);
+  CHECK(v.number("settle_kp") == 60.0);  // flips every sample: "settles" at the last one only
   CHECK(v.verdict == Verdict::kReproduced);
   CHECK(judge(25.0).verdict == Verdict::kReproduced);
   CHECK(judge(25.1).verdict == Verdict::kPartly);
   CHECK(judge(40.0).verdict == Verdict::kPartly);
+  // 100 against 1000 is outside the 25 % band too, so a late step is not reproduced.
   CHECK(judge(40.1).verdict == Verdict::kNotReproduced);
   const SimulationResult none = run();
   CHECK(judge_gain_settling(ControllerKind::kType2, &none).verdict == Verdict::kNotJudged);
+}
+
+TEST_CASE("gain settling: a stationary fluctuation within 25 % is partly", "[studies]") {
+  // Integrator part 1000 ± 100 (10 %) after t = 10 s, ±1000 before: outside 5 % to the end,
+  // inside 25 % of ‖K(T)‖ ≈ 1100 from t = 10 s.
+  SimulationResult r = run();
+  r.metrics.has_gains = true;
+  for (int k = 0; k <= 600; ++k) {
+    const double t = k / 10.0, wiggle = (k % 2 == 0 ? 1.0 : -1.0) * (t < 10.0 ? 1000.0 : 100.0);
+    r.trajectory.t.push_back(t);
+    r.trajectory.kf_dynamic.push_back(Eigen::Vector2d(1000.0 + wiggle, 0.0));
+    r.trajectory.kf.push_back(Eigen::Vector2d(1.0, 2.0));
+    r.trajectory.kp.push_back(Eigen::Vector2d(1.0, 2.0));
+  }
+  const ClaimVerdict v = judge_gain_settling(ControllerKind::kType2, &r);
+  CHECK(v.number("settle_kf_integrator") == 60.0);
+  CHECK(v.number("settle_kf_integrator_wide") == 10.0);
+  CHECK(v.verdict == Verdict::kPartly);
 }
 
 TEST_CASE("run_osp_verdict: type 1 at the paper's parameters is OSP, type 2 never", "[studies]") {

@@ -86,8 +86,8 @@ std::vector<ClaimVerdict> judge_fig6_early_sink(const SimulationResult* type1,
 /// Fig. 7: with t_s = 0.35 s type 1 and 2 improve much and beat the PID of Fig. 6(a); one
 /// verdict per controller (type 1, type 2). Improved: the θ1 sink at least halves from Fig. 6
 /// and the IAE of θ1 against r (iae_against_reference) falls. Beats the PID: its IAE of θ1
-/// against the same t_s = 0.35 s model is below the PID's on that model (`pid_slow`, tuned for
-/// the strict limits). Reproduced when both, partly when one. The PID of Fig. 6(a) on t_s = 0.3 s
+/// against the same t_s = 0.35 s model is at most 0.95x the PID's on that model (`pid_slow`,
+/// tuned for the strict limits). Reproduced when both, partly when one. The PID of Fig. 6(a) on t_s = 0.3 s
 /// (`pid_strict`) is quoted beside. Numbers: iae_theta1, iae_theta1_pid_slow,
 /// iae_theta1_pid_fig6 (rad s), iae_r_theta1, iae_r_theta1_fig6 (rad s), sink, sink_fig6 (rad).
 std::vector<ClaimVerdict> judge_fig7_slower_model(const SimulationResult* pid_strict,
@@ -119,13 +119,21 @@ ClaimVerdict judge_fig9_windup(ControllerKind kind, const SimulationResult* eps0
 constexpr double kGainSettleBand = 0.05;
 
 /// The latest settle time (settle_time, sim/metrics.h) over the entries of the recorded K_P
-/// (`which` = 0) or K_F (1), with band kGainSettleBand ‖K(T)‖_F, s; NaN without the gains.
-double gain_settle_time(const SimulationResult& result, int which);
+/// (`which` = 0), K_F (1) or K_F's integrator part (2), with band kGainSettleBand ‖K(T)‖_F, s;
+/// NaN without the gains.
+double gain_settle_time(const SimulationResult& result, int which,
+                        double band_fraction = kGainSettleBand);
+
+/// The wider band of judge_gain_settling's "partly": a gain that settles into a stationary but
+/// noise-driven fluctuation stays within this fraction of ‖K(T)‖_F, not within 5 %.
+constexpr double kGainSettleWideBand = 0.25;
 
 /// Section IV-E after Fig. 9: "ε0 = ε = 0.1 ensures the adaptive gains settle within ~20 s",
-/// on the ε = ε0 = 0.1 run of `kind`. Reproduced when every K_P and K_F entry settles
-/// (gain_settle_time) by 25 s, partly by 40 s, else not reproduced. Numbers: settle_kp,
-/// settle_kf (s), duration (s).
+/// on the ε = ε0 = 0.1 run of `kind`. Judged on the integrator part of K_F (the adapted part;
+/// the proportional parts of K_P and K_F follow the noise instantaneously and are quoted):
+/// reproduced when every entry settles (gain_settle_time) by 25 s; partly when it does so in the
+/// wide band (kGainSettleWideBand) or in the 5 % band by 40 s; else not reproduced. Numbers:
+/// settle_kf_integrator, settle_kf_integrator_wide, settle_kf, settle_kp, duration (s).
 ClaimVerdict judge_gain_settling(ControllerKind kind, const SimulationResult* eps01);
 
 }  // namespace ermcsi
