@@ -241,7 +241,8 @@ int run_paper(const SimFlags& f, const std::string& command) {
       write_report_bundle(paper_simulation_report_files(*paper, f.paper_report, command));
   if (!st.ok()) return cli::report_error(kTool, st.error());
   for (const ClaimVerdict& c : paper->claims)
-    std::cout << fmt::format("{}: {}\n  {}\n", to_string(c.verdict), c.claim, c.measured);
+    std::cout << fmt::format("{}: {}{}\n  {}\n", to_string(c.verdict), c.claim,
+                             c.controller.empty() ? "" : " [" + c.controller + "]", c.measured);
   std::cout << fmt::format("wrote {} ({:.1f} s)\n", f.paper_report, paper->wall_seconds);
   return cli::kExitOk;
 }

@@ -16,6 +16,9 @@ ermcsi_stage(report
     tuning_report_sections.cpp
     simulation_report.cpp
     trajectory_csv.cpp
+    simulation_figures.cpp
+    simulation_tables.cpp
+    paper_simulation_report.cpp
     robot_report.cpp
     campaign_report.cpp
     campaign_markdown.cpp

@@ -7,7 +7,9 @@
 
 #include "ermcsi/report/svg_plot.h"
 #include "ermcsi/report/json_values.h"
-#include "ermcsi/studies/mrac_verdict.h"
+#include "ermcsi/studies/paper_claims.h"
+#include "simulation_figures.h"
+#include "simulation_tables.h"
 
 namespace ermcsi {
 namespace {
@@ -24,13 +26,6 @@ std::string list(const std::vector<double>& v, int digits = 4) {
   return s;
 }
 
-std::vector<double> column(const std::vector<Eigen::VectorXd>& rows, int k) {
-  std::vector<double> c;
-  c.reserve(rows.size());
-  for (const auto& r : rows) c.push_back(r(k));
-  return c;
-}
-
 std::string stem_of(const std::string& path) {
   return std::filesystem::path(path).stem().string();
 }
@@ -38,81 +33,6 @@ std::string dir_of(const std::string& path) {
   const std::string d = std::filesystem::path(path).parent_path().string();
   return d.empty() ? "." : d;
 }
-
-// Figures of one run: per joint r, θ̄, θ (Figs. 5–8); applied torques; K_F entries (Fig. 9).
-struct RunFigures {
-  std::string joints, torques, kf, kf_dynamic;
-};
-
-RunFigures run_figures(const SimulationResult& r, const std::string& title) {
-  const Trajectory& tr = r.trajectory;
-  RunFigures f;
-  const int m = tr.theta.empty() ? 0 : static_cast<int>(tr.theta[0].size());
-  Plot pj;
-  pj.title = title + ": reference r, model θ̄ and arm θ";
-  pj.x_label = "t (s)";
-  pj.y_label = "rad";
-  pj.height = 380;
-  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
-  for (int j = 0; j < m; ++j) {
-    const std::string c = colors[(2 * j) % 4];
-    pj.series.push_back({fmt::format("r{}", j + 1), tr.t, column(tr.r, j), "#999999", true, true});
-    pj.series.push_back({fmt::format("θ̄{}", j + 1), tr.t, column(tr.theta_bar, j), "#222222", true});
-    pj.series.push_back({fmt::format("θ{}", j + 1), tr.t, column(tr.theta, j), colors[j % 4]});
-  }
-  pj.hlines = {0.0};
-  f.joints = render_svg(pj);
-  Plot pt;
-  pt.title = title + ": applied torque sat(u)";
-  pt.x_label = "t (s)";
-  pt.y_label = "N m";
-  for (int j = 0; j < m; ++j)
-    pt.series.push_back({fmt::format("u{}", j + 1), tr.t, column(tr.u, j), colors[j % 4]});
-  f.torques = render_svg(pt);
-  if (!tr.kf.empty()) {
-    Plot pk;
-    pk.title = title + ": adaptive gains K_F (entries)";
-    pk.x_label = "t (s)";
-    pk.y_label = "gain";
-    for (int i = 0; i < tr.kf_rows; ++i)
-      for (int j = 0; j < tr.kf_cols; ++j)
-        pk.series.push_back({fmt::format("KF_{}_{}", i + 1, j + 1), tr.t,
-                             column(tr.kf, i * tr.kf_cols + j), ""});
-    f.kf = render_svg(pk);
-    pk.title = title + ": integrator part of K_F (entries)";
-    pk.series.clear();
-    for (int i = 0; i < tr.kf_rows; ++i)
-      for (int j = 0; j < tr.kf_cols; ++j)
-        pk.series.push_back({fmt::format("KF_{}_{}", i + 1, j + 1), tr.t,
-                             column(tr.kf_dynamic, i * tr.kf_cols + j), ""});
-    f.kf_dynamic = render_svg(pk);
-  }
-  return f;
-}
-
-std::vector<std::string> metric_row(const std::string& name, const SimulationResult& r) {
-  const Metrics& m = r.metrics;
-  return {name,
-          list(m.iae),
-          list(m.ise),
-          list(m.itae),
-          list(m.max_abs_error),
-          fmt_sig(m.max_sink_theta1, 3),
-          list(m.peak_commanded_torque, 3),
-          list(m.saturated_fraction, 3),
-          list(m.control_effort, 4),
-          m.has_gains ? fmt_sig(m.kf_norm_final, 3) : "n/a",
-          m.has_gains ? fmt_sig(m.kf_norm_slope_last_third, 3) : "n/a",
-          r.convergence_error >= 0.0 ? fmt_sig(r.convergence_error, 2) : "not checked",
-          r.sensitivity_error >= 0.0 ? fmt_sig(r.sensitivity_error, 2) : "not checked",
-          fmt::format("{} / {:.2f} s", r.solver.steps, r.solver.wall_seconds)};
-}
-
-const std::vector<std::string> kMetricHeader = {
-    "run", "IAE (rad s)", "ISE (rad² s)", "ITAE (rad s²)", "max |θ̄−θ| (rad)", "θ1 sink (rad)",
-    "peak commanded u (N m)", "saturated fraction", "effort ∫u² (N² m² s)", "‖K_F‖ final",
-    "‖K_F‖ slope, last third (1/s)", "convergence error (rad)",
-    "sensitivity error (rad)", "steps / wall"};
 
 }  // namespace
 
@@ -129,6 +49,9 @@ nlohmann::json simulation_json(const SimulationResult& r) {
                   {"peak_commanded_torque", arr(m.peak_commanded_torque)},
                   {"peak_applied_torque", arr(m.peak_applied_torque)},
                   {"saturated_fraction", arr(m.saturated_fraction)},
+                  {"saturated_time", arr(m.saturated_time)},
+                  {"switching_rate", arr(m.switching_rate)},
+                  {"torque_variation_rate", arr(m.torque_variation_rate)},
                   {"control_effort", arr(m.control_effort)},
                   {"kp_norm_final", json_number(m.kp_norm_final)},
                   {"kp_norm_max", json_number(m.kp_norm_max)},
@@ -209,7 +132,7 @@ std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const
                                                 const std::string& md_path,
                                                 const std::string& command) {
   const std::string dir = dir_of(md_path), stem = stem_of(md_path);
-  const RunFigures fig = run_figures(r, fmt::format("{} / {}", r.scenario, r.controller));
+  const std::string title = fmt::format("{} / {}", r.scenario, r.controller);
   std::vector<ReportFile> files;
   const auto add_fig = [&](const std::string& suffix, const std::string& svg) {
     if (svg.empty()) return std::string();
@@ -217,8 +140,12 @@ std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const
     files.push_back({p, svg});
     return relative_link(md_path, p);
   };
-  const std::string fj = add_fig("joints", fig.joints), ft = add_fig("torques", fig.torques),
-                    fk = add_fig("kf", fig.kf), fd = add_fig("kf-integrator", fig.kf_dynamic);
+  const std::string fj = add_fig("joints", joints_figure(r, title)),
+                    fe = add_fig("error", tracking_error_figure(r, title)),
+                    ft = add_fig("torques", torques_figure(r, sc.torque_limits, title)),
+                    fp = add_fig("kp", gains_figure(r, 0, title)),
+                    fk = add_fig("kf", gains_figure(r, 1, title)),
+                    fd = add_fig("kf-integrator", gains_figure(r, 2, title));
   std::string md = fmt::format("# Simulation: {} with {}\n\nRegenerate with:\n\n```\n{}\n```\n\n",
                                r.scenario, r.controller, command);
   md += "## Setup\n\n";
@@ -234,7 +161,11 @@ std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const
                                    fmt_sig(sc.noise.hold), sc.noise.seed)
                      : std::string("none")},
        {"controller", to_string(spec.kind)},
-       {"α, β, ε, ε0, γ, τ, d",
+       {"filter verdict", [&] {
+          const std::string v = osp_sentence(run_osp_verdict(spec));
+          return v.empty() ? std::string("n/a (no adaptive gain filters)") : v;
+        }()},
+       {"α, β, ε, ε₀, γ, τ, d",
         fmt::format("{}, {}, {}, {}, {}, {}, {}", fmt_sig(spec.filters.alpha),
                     fmt_sig(spec.filters.beta), fmt_sig(spec.filters.eps),
                     fmt_sig(spec.filters.eps0), fmt_sig(spec.filters.gamma),
@@ -248,117 +179,27 @@ std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const
                               opt.sample_rate > 0 ? fmt::format(", controller sampled at {} Hz",
                                                                 fmt_sig(opt.sample_rate))
                                                   : std::string())}});
-  md += "\n## Metrics\n\n" + markdown_table(kMetricHeader, {metric_row(r.controller, r)});
+  const std::vector<TableRun> runs{{r.controller, &r, sc.torque_limits}};
+  md += "\n## Metrics\n\nTracking errors (θ̄ − θ, the model output minus the arm):\n\n" +
+        tracking_table(runs) + "\n" + error_effort_table(runs);
+  md += "\nActuators (sat(u) is the applied torque; a switch is u_cmd − sat(u) changing sign, "
+        "the command jumping from one limit to the other):\n\n" + actuator_table(runs);
+  if (const std::string g = gains_table(runs); !g.empty())
+    md += fmt::format("\nAdaptive gains (settle time: every entry within {} % of ‖K(T)‖_F of "
+                      "its final value from then on):\n\n{}",
+                      fmt_sig(100 * kGainSettleBand), g);
+  md += "\n" + numerics_table(runs);
   md += fmt::format(
       "\nSolver: {} steps, {} RHS evaluations, {} Jacobians, {} restarts, {:.3f} s wall.\n",
       r.solver.steps, r.solver.rhs_evaluations, r.solver.jacobian_evaluations, r.solver.restarts,
       r.solver.wall_seconds);
   md += "\n## Figures\n\n";
   if (!fj.empty()) md += fmt::format("![joints]({})\n\n", fj);
+  if (!fe.empty()) md += fmt::format("![tracking error]({})\n\n", fe);
   if (!ft.empty()) md += fmt::format("![torques]({})\n\n", ft);
+  if (!fp.empty()) md += fmt::format("![K_P]({})\n\n", fp);
   if (!fk.empty()) md += fmt::format("![K_F]({})\n\n", fk);
   if (!fd.empty()) md += fmt::format("![integrator part of K_F]({})\n\n", fd);
-  files.push_back({md_path, md});
-  return files;
-}
-
-namespace {
-// What the extra MRAC runs were given that the Er-MCSI runs were not (studies/mrac_verdict.h).
-std::string mrac_knowledge_section() {
-  std::string md = "\n**What each controller is given.** ";
-  for (const ControllerKnowledge& k : controller_knowledge()) {
-    md += fmt::format("{}: ", k.controller);
-    for (size_t i = 0; i < k.needs.size(); ++i) md += (i ? "; " : "") + k.needs[i];
-    md += ". ";
-  }
-  return md + "\n";
-}
-}  // namespace
-
-std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& paper,
-                                                      const std::string& md_path,
-                                                      const std::string& command) {
-  const std::string dir = dir_of(md_path), stem = stem_of(md_path);
-  std::vector<ReportFile> files;
-  std::string md = "# Paper reproduction: simulations of section IV-E (Figs. 5–9)\n\n";
-  md += fmt::format("Regenerate with (from the repository root):\n\n```\n{}\n```\n\n", command);
-  const SimulatorOptions& o = paper.options;
-  md += fmt::format(
-      "All runs: the paper's two-link arm (section IV-A), reference model ω_n = 4/t_s, ζ = 1, "
-      "C_E of eq. (20) with d = 1, square-wave references (2 s period, 0.5 rad amplitude about "
-      "0.5 rad, joint 2 delayed 0.5 s), arm at rest at θ = 0. CVODE BDF with rtol {}, atol θ {} "
-      "rad, θ̇ {} rad/s, x_FE {}, gains {}. Each run's convergence error is the largest θ "
-      "difference against a rerun with every tolerance 100x tighter; its sensitivity error the largest "
-      "θ difference between that tighter rerun and one more with θ1(0) = {} rad (the dynamics' "
-      "own amplification of a rounding-sized perturbation). Total wall time {:.1f} s.\n\n",
-      fmt_sig(o.rtol), fmt_sig(o.atol_angle), fmt_sig(o.atol_velocity), fmt_sig(o.atol_error_state),
-      fmt_sig(o.atol_gain), fmt_sig(o.sensitivity_perturbation), paper.wall_seconds);
-  md += "The PID gains are ours (the paper does not give its \"best tuned\" gains): kp = (600, 80) "
-        "N m/rad, ki = (1500, 200) N m/(rad s), kd = (40, 5) N m s/rad on θ̄ − θ, the same under "
-        "strict limits with conditional-integration anti-windup.\n\n";
-  md += "## The paper's claims\n\n";
-  std::vector<std::vector<std::string>> rows;
-  for (const ClaimVerdict& c : paper.claims)
-    rows.push_back({c.claim, c.measured, to_string(c.verdict)});
-  md += markdown_table({"claim", "measured", "verdict"}, rows);
-  md += mrac_knowledge_section();
-  md += "\n## Metrics of every run\n\n";
-  rows.clear();
-  for (const PaperRun& r : paper.runs) {
-    if (!r.error.empty()) {
-      rows.push_back({r.id + " (" + r.figure + ")", "failed: " + r.error});
-      continue;
-    }
-    rows.push_back(metric_row(r.id + " (" + r.figure + ")", r.result));
-  }
-  md += markdown_table(kMetricHeader, rows);
-  // A run whose tolerance change and whose 1e-10 rad change of θ1(0) move θ by similar amounts is
-  // limited by its dynamics (sensitive dependence), not by the solver.
-  std::string loose, sensitive;
-  for (const PaperRun& r : paper.runs) {
-    if (!r.error.empty() || !(r.result.convergence_error > 1e-6)) continue;
-    const double c = r.result.convergence_error, s = r.result.sensitivity_error;
-    std::string& list = (s >= 0.1 * c) ? sensitive : loose;
-    list += fmt::format("{}{} ({} rad{})", list.empty() ? "" : ", ", r.id, fmt_sig(c, 2),
-                        s >= 0.0 ? ", sensitivity " + fmt_sig(s, 2) + " rad" : "");
-  }
-  if (!loose.empty())
-    md += fmt::format(
-        "\n**Numerical accuracy.** These runs changed by more than 1e-6 rad when every tolerance "
-        "was made 100x tighter, so their trajectories are not converged at the default tolerances "
-        "and their metrics carry that uncertainty: {}.\n",
-        loose);
-  if (!sensitive.empty())
-    md += fmt::format(
-        "\n**Sensitive dynamics.** These runs changed by more than 1e-6 rad when every tolerance "
-        "was made 100x tighter, and their tighter reruns changed by a similar amount when θ1(0) was "
-        "moved by {} rad: {}. Their closed loop amplifies rounding-sized perturbations (a "
-        "tolerance change is one), so no tolerance makes the trajectory converge; each run is "
-        "reproducible bit for bit from its inputs, but its curves and metrics are meaningful only "
-        "to about that size, and a claim must not rest on smaller differences.\n",
-        fmt_sig(paper.options.sensitivity_perturbation), sensitive);
-  md += "\n## Runs and figures\n\n";
-  for (const PaperRun& r : paper.runs) {
-    md += fmt::format("### {} — {}\n\n{}; scenario `{}`.\n\n", r.figure, r.id, r.description,
-                      r.scenario.name);
-    if (!r.error.empty()) {
-      md += fmt::format("This run failed: {}\n\n", r.error);
-      continue;
-    }
-    const RunFigures fig = run_figures(r.result, r.figure + " " + r.id);
-    const auto add = [&](const std::string& suffix, const std::string& svg, const char* alt) {
-      if (svg.empty()) return;
-      const std::string p = dir + "/figures/" + stem + "-" + r.id + "-" + suffix + ".svg";
-      files.push_back({p, svg});
-      md += fmt::format("![{}]({})\n\n", alt, relative_link(md_path, p));
-    };
-    add("joints", fig.joints, "joints");
-    if (r.id.rfind("fig9", 0) == 0) {
-      add("kf", fig.kf, "K_F");
-      add("kf-integrator", fig.kf_dynamic, "integrator part of K_F");
-    } else
-      add("torques", fig.torques, "torques");
-  }
   files.push_back({md_path, md});
   return files;
 }

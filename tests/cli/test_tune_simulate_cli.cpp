@@ -26,6 +26,7 @@ TEST_CASE("ermcsi-tune simulate --json prints the metrics and solver keys", "[cl
   const auto j = nlohmann::json::parse(r.out);
   for (const char* k : {"iae", "ise", "itae", "max_sink_theta1", "peak_commanded_torque",
                         "peak_applied_torque", "saturated_fraction", "control_effort",
+                        "saturated_time", "switching_rate", "torque_variation_rate",
                         "kf_norm_final", "kf_integrator_norm_final", "kf_norm_slope_last_third"})
     CHECK(j["metrics"].contains(k));
   CHECK(j["metrics"]["iae"].size() == 2);

@@ -15,7 +15,8 @@
 namespace ermcsi {
 
 /// {"scenario", "controller", "metrics": {iae, ise, itae, max_sink_theta1, peak_commanded_torque,
-/// peak_applied_torque, saturated_fraction, control_effort, max_abs_error, kp_norm_final,
+/// peak_applied_torque, saturated_fraction, saturated_time (s), switching_rate (1/s),
+/// torque_variation_rate (N m/s), control_effort, max_abs_error, kp_norm_final,
 /// kp_norm_max, kf_norm_final, kf_norm_max, kf_integrator_norm_final, kf_norm_slope_last_third},
 /// "solver": {steps, rhs_evaluations, jacobian_evaluations, restarts, wall_seconds,
 /// convergence_error (only when checked)}}. Per-joint values are arrays; non-finite → null.
