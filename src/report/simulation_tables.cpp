@@ -101,12 +101,13 @@ std::string gains_table(const std::vector<TableRun>& runs) {
     rows.push_back({r.name, fmt_sig(x.kp_norm_final, 3), fmt_sig(x.kf_norm_final, 3),
                     fmt_sig(x.kf_integrator_norm_final, 3), fmt_sig(x.kf_norm_slope_last_third, 3),
                     recorded ? fmt_sig(gain_settle_time(*r.result, 0), 3) : "n/a",
-                    recorded ? fmt_sig(gain_settle_time(*r.result, 1), 3) : "n/a"});
+                    recorded ? fmt_sig(gain_settle_time(*r.result, 1), 3) : "n/a",
+                    recorded ? fmt_sig(gain_settle_time(*r.result, 2), 3) : "n/a"});
   }
   if (rows.empty()) return "";
   return markdown_table({"run", "‖K_P(T)‖_F", "‖K_F(T)‖_F", "‖integrator part of K_F(T)‖_F",
-                         "‖K_F‖_F slope over the last third (1/s)", "K_P settle time (s)",
-                         "K_F settle time (s)"},
+                         "‖K_F‖_F slope over the last third (per s)", "K_P settle time (s)",
+                         "K_F settle time (s)", "K_F integrator part settle time (s)"},
                         rows);
 }
 
