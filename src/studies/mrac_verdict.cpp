@@ -41,6 +41,11 @@ std::string unusable(const char* role, const SimulationResult* r) {
 ClaimVerdict judge_mrac_knowledge(const SimulationResult* mrac, const SimulationResult* wrong,
                                   const SimulationResult* type1) {
   ClaimVerdict c;
+  c.controller = "MRAC (extra)";
+  c.test = "type 1's IAE <= MRAC's (true model) on both joints: reproduced; on one: partly; on "
+           "none: not reproduced";
+  c.would_change = "MRAC with the true model reaching a lower IAE than type 1 on a joint, or type 1 "
+                   "needing a plant parameter to reach its IAE";
   c.claim =
       "Section II (extra runs, eq. (3)): MRAC needs a priori knowledge of the plant dynamics for "
       "its fixed gains K, K_r; Er-MCSI needs none";
@@ -70,8 +75,7 @@ ClaimVerdict judge_mrac_knowledge(const SimulationResult* mrac, const Simulation
       "MRAC's K, K_r come from the arm's inertia M(θ(0)) and damping, which type 1 is never "
       "given. IAE (rad s), θ1 / θ2, normal limits: type 1 {} / {}; MRAC with the true model "
       "{} / {}, with half of it {} / {} (θ1 {}x). θ1 sinks to {} rad with MRAC ({} with type 1): "
-      "eq. (3) has no bias term, so it holds gravity only through an error. Test: type 1's IAE "
-      "<= MRAC's on both joints reproduced, on one partly",
+      "eq. (3) has no bias term, so it holds gravity only through an error",
       num(iae(type1, 0)), num(iae(type1, 1)), num(iae(mrac, 0)), num(iae(mrac, 1)),
       num(iae(wrong, 0)), num(iae(wrong, 1)), num(ratio), num(mrac->metrics.max_sink_theta1),
       num(type1->metrics.max_sink_theta1));
