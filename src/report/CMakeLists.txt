@@ -23,4 +23,15 @@ ermcsi_stage(report
     campaign_report.cpp
     campaign_markdown.cpp
     mat_export.cpp
+    ${PROJECT_BINARY_DIR}/generated/build_commit.cpp
   DEPS ${report_deps})
+# build_commit.cpp: the commit every report's provenance footer names, re-queried at each build
+# (cmake/ermcsiBuildCommit.cmake rewrites it only when the commit changes).
+find_package(Git QUIET)
+add_custom_target(ermcsi_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUTPUT=${PROJECT_BINARY_DIR}/generated/build_commit.cpp
+          -DGIT_EXECUTABLE=${GIT_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/cmake/ermcsiBuildCommit.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/build_commit.cpp
+  VERBATIM)
+add_dependencies(ermcsi_report ermcsi_build_commit)

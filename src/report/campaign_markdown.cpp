@@ -187,6 +187,7 @@ std::vector<ReportFile> campaign_report_files(const CampaignSpec& spec, const Ca
     }
     md += "\n";
   }
+  md += provenance_footer(command);
   files.push_back({path, md});
   return files;
 }

@@ -385,6 +385,7 @@ std::vector<ReportFile> paper_simulation_report_files(const PaperReproduction& p
   md += fmt::format("\nThe same metrics, one row per run and joint: [{0}]({0}).\n",
                     relative_link(md_path, csv_path));
   md += runs_text(paper, figure);
+  md += provenance_footer(command);
   files.push_back({md_path, md});
   return files;
 }

@@ -200,6 +200,7 @@ std::vector<ReportFile> simulation_report_files(const SimulationResult& r, const
   if (!fp.empty()) md += fmt::format("![K_P]({})\n\n", fp);
   if (!fk.empty()) md += fmt::format("![K_F]({})\n\n", fk);
   if (!fd.empty()) md += fmt::format("![integrator part of K_F]({})\n\n", fd);
+  md += provenance_footer(command);
   files.push_back({md_path, md});
   return files;
 }

@@ -195,6 +195,7 @@ std::vector<ReportFile> render_tuning_report(const TuningRunResult& run,
   md += tuning_steps_section(run, figure);
   md += tuning_stability_section(run);
   md += tuning_reproducibility_section(run);
+  md += provenance_footer(run.command);
   files.push_back({markdown_path, md});
   return files;
 }

@@ -73,6 +73,8 @@ TEST_CASE("campaign Markdown: tables and one histogram and ECDF per varying metr
   const std::string& md = files.back().content;
   CHECK(files.back().path == "/tmp/x/robustness.md");
   CHECK(md.find("wall time 123 s") != std::string::npos);
+  CHECK(md.find("**Provenance.**") != std::string::npos);  // the footer, with the command
+  CHECK(md.find("```\nermcsi-tune campaign\n```") != std::string::npos);
   CHECK(md.find("| iae <= 0.5 | 11 of 20 |") != std::string::npos);
   CHECK(md.find("![iae ecdf](figures/robustness-iae-ecdf.svg)") != std::string::npos);  // beside the others
   for (const ReportFile& f : files) {

@@ -21,6 +21,22 @@ std::string fmt_sig(double value, int digits = 6);
 /// A matrix as a fenced code block, one row per line, columns aligned, `digits` significant.
 std::string fmt_matrix(const Eigen::MatrixXd& m, int digits = 6);
 
+/// The abbreviated git commit the report writers were built from ("9a493f6abcde"; "…-dirty" when
+/// tracked files outside reports/ had uncommitted changes at build time; "unknown" outside a git
+/// checkout). Re-queried at every build (cmake/ermcsiBuildCommit.cmake), unlike version.h's
+/// configure-time ERMCSI_GIT_COMMIT, so a report never names a commit older than its binary.
+const char* build_commit();
+
+/// The footer every report ends with: the ermcsi version, build_commit() and `command`, the exact
+/// command line that regenerates the report from the repository root (cli::command_line).
+std::string provenance_footer(const std::string& command);
+
+/// The verifier's ASCII formulas and names ("beta*eps0 > alpha", "G_F/(s+eps0)", "w -> inf") in
+/// the paper's symbols for Markdown ("β·ε₀ > α", "G_F/(s+ε₀)", "ω → ∞"): one notation per medium
+/// (ASCII stays in JSON, CSV, terminal text and file names). Whole words only: eps0, eps, alpha,
+/// beta, gamma, tau, rho, w, jw, inf; "->", "^2", "-inf" and a '*' between operands.
+std::string markdown_symbols(const std::string& ascii);
+
 /// One file of a report: the Markdown and each SVG figure are separate files.
 struct ReportFile {
   std::string path;
