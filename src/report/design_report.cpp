@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -42,6 +43,29 @@ std::string joint_model_text(const JointModelSpec& s) {
 std::string verdict(const DesignCheck& c) {
   if (c.passed) return "pass";
   return c.warning_only ? "**warning**" : "**FAIL**";
+}
+
+// The weighted measure (1 + (ω/ω_c)²) λ_min(He G(jω)) removes the ω⁻² roll-off that every SPR
+// strictly proper G has, so its minimiser is the weakest frequency. When it is constant (the
+// paper's d = ζ = 1 design: He G_i(jω) = 1/(ω_n (ω_n² + ω²)) exactly) there is no weakest frequency,
+// and a grid minimiser would only be rounding noise: say so, with the constant.
+std::string weighted_text(const DesignResult& r) {
+  const SprVerdict& v = r.spr_verdict;
+  if (!v.weighted_constant())
+    return fmt::format("min {} at ω = {} rad/s, max {}", fmt_sig(v.min_weighted_eig, 6),
+                       fmt_sig(v.min_weighted_omega, 6), fmt_sig(v.max_weighted_eig, 6));
+  std::string s = fmt::format(
+      "constant: {} at every grid point (relative spread {}), so λ_min(He G(jω)) = {}/(1 + "
+      "(ω/ω_c)²) exactly and no frequency is weaker than another",
+      fmt_sig(v.min_weighted_eig, 9),
+      fmt_sig((v.max_weighted_eig - v.min_weighted_eig) / v.max_weighted_eig, 2),
+      fmt_sig(v.min_weighted_eig, 6));
+  double wn_max = 0.0;
+  for (double w : r.model.wn) wn_max = std::max(wn_max, w);
+  if (wn_max > 0.0 && std::abs(v.min_weighted_eig * wn_max * wn_max * wn_max - 1.0) < 1e-9)
+    s += fmt::format(" (= 1/ω_n³ with ω_n = {} rad/s, as section IV-C's d = ζ = 1 gives)",
+                     fmt_sig(wn_max, 6));
+  return s;
 }
 
 }  // namespace
@@ -126,6 +150,8 @@ nlohmann::json design_result_json(const DesignResult& r) {
                     {"min_eig_omega", json_number(v.min_eig_omega)},
                     {"min_weighted_eig", json_number(v.min_weighted_eig)},
                     {"min_weighted_omega", json_number(v.min_weighted_omega)},
+                    {"max_weighted_eig", json_number(v.max_weighted_eig)},
+                    {"weighted_constant", v.weighted_constant()},
                     {"omega_scale", json_number(v.omega_scale)},
                     {"dc_min_eig", json_number(v.dc_min_eig)},
                     {"cb_asymmetry", json_number(v.cb_asymmetry)},
@@ -296,10 +322,12 @@ std::vector<ReportFile> design_report_files(const DesignResult& r, const std::st
                                   v.grid_points)},
              {"λ_min(He G(0))", fmt_sig(v.dc_min_eig, 9)},
              {"min over grid of λ_min(He G(jω))",
-              fmt::format("{} at ω = {} rad/s", fmt_sig(v.min_eig, 6), fmt_sig(v.min_eig_omega, 6))},
-             {"min over grid of (1 + (ω/ω_c)²) λ_min(He G(jω))",
-              fmt::format("{} at ω = {} rad/s (ω_c = {})", fmt_sig(v.min_weighted_eig, 6),
-                          fmt_sig(v.min_weighted_omega, 6), fmt_sig(v.omega_scale, 6))},
+              fmt::format("{} at ω = {} rad/s{}", fmt_sig(v.min_eig, 6), fmt_sig(v.min_eig_omega, 6),
+                          v.min_eig_omega == v.omega_max && v.limit_ok
+                              ? " (the grid's upper end: λ_min falls as ω⁻², see the limit row)"
+                              : "")},
+             {"(1 + (ω/ω_c)²) λ_min(He G(jω)), ω_c = " + fmt_sig(v.omega_scale, 6) + " rad/s",
+              weighted_text(r)},
              {"‖C_E B_E − (C_E B_E)ᵀ‖ / ‖C_E B_E‖", fmt_sig(v.cb_asymmetry, 3)},
              {"lim ω² λ_min(He G(jω))", fmt_sig(v.limit_min_eig, 9)},
              {"verdict", v.spr ? "SPR" : "not SPR: " + v.reason}}) +
@@ -309,23 +337,43 @@ std::vector<ReportFile> design_report_files(const DesignResult& r, const std::st
 
   Plot plot;
   plot.title = "Hermitian part of G(jω) = C_E (jωI − Ā)⁻¹ B_E";
-  plot.x_label = "ω [rad/s]";
-  plot.y_label = "eigenvalue";
+  plot.x_label = fmt::format("ω [rad/s]   (grey dotted: ω_c = {} rad/s)", fmt_sig(v.omega_scale, 4));
+  plot.y_label = "eigenvalue [1/s]";
   plot.log_x = plot.log_y = true;
-  PlotSeries raw{"λ_min(He G(jω))", v.sample_omega, v.sample_min_eig, "", false, false, false};
-  PlotSeries limit{"asymptote (lim ω² λ_min) / ω²", {}, {}, "", true, false, false};
-  PlotSeries weighted{"(1 + (ω/ω_c)²) λ_min(He G(jω))", {}, {}, "", false, false, false};
+  const bool flat = v.weighted_constant();
+  PlotSeries raw{"λ_min(He G(jω))", v.sample_omega, v.sample_min_eig, "#1f77b4", false, false, false};
+  PlotSeries limit{"asymptote (lim ω² λ_min) / ω²", {}, {}, "#2ca02c", true, false, false};
+  PlotSeries weighted{flat ? fmt::format("(1 + (ω/ω_c)²) λ_min = {} (constant)",
+                                         fmt_sig(v.min_weighted_eig, 4))
+                           : std::string("(1 + (ω/ω_c)²) λ_min(He G(jω))"),
+                      {}, {}, "#ff7f0e", flat, false, false};
+  double top = 0.0, bottom = INFINITY;
   for (std::size_t k = 0; k < v.sample_omega.size(); ++k) {
     const double w = v.sample_omega[k];
     weighted.x.push_back(w);
     weighted.y.push_back((1.0 + (w / v.omega_scale) * (w / v.omega_scale)) * v.sample_min_eig[k]);
+    top = std::max(top, weighted.y.back());
+    if (v.sample_min_eig[k] > 0.0) bottom = std::min(bottom, v.sample_min_eig[k]);
     if (w >= v.omega_scale && v.limit_min_eig > 0.0) {
       limit.x.push_back(w);
       limit.y.push_back(v.limit_min_eig / (w * w));
     }
   }
   plot.series = {raw, weighted, limit};
+  // Headroom on the log axis: the weighted measure is the largest curve (and a flat line when
+  // constant), which would otherwise be drawn on the frame.
+  if (top > 0.0 && std::isfinite(bottom)) {
+    plot.y_max = top * 10.0;
+    plot.y_min = bottom / 3.0;
+  }
   plot.vlines = {v.omega_scale};
+  md += flat ? fmt::format(
+                   "\nThe orange dashed line is (1 + (ω/ω_c)²) λ_min(He G(jω)): constant at {}, "
+                   "so He G(jω) falls exactly as 1/(1 + (ω/ω_c)²) from its DC value and no "
+                   "frequency is weaker than another.\n",
+                   fmt_sig(v.min_weighted_eig, 6))
+             : std::string();
+  md += provenance_footer(command);
   return {{svg_path, render_svg(plot)}, {md_path, md}};
 }
 

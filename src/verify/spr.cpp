@@ -60,7 +60,17 @@ Status SprCheckOptions::Validate() const {
   return Status::Ok();
 }
 
+bool SprVerdict::weighted_constant() const {
+  return std::isfinite(min_weighted_eig) && min_weighted_eig > 0.0 &&
+         max_weighted_eig - min_weighted_eig <= 1e-9 * max_weighted_eig;
+}
+
 std::string SprVerdict::BriefReport() const {
+  if (spr && weighted_constant())
+    return fmt::format(
+        "SPR: yes (max Re λ(A) = {:.6g}; min λ(He G(jω)) = {:.6g} at ω = {:.6g} rad/s over {} "
+        "points; (1 + (ω/ω_c)²) λ_min(He G) = {:.6g} at every point; lim ω² λ_min(He G) = {:.6g})",
+        spectral_abscissa, min_eig, min_eig_omega, grid_points, min_weighted_eig, limit_min_eig);
   if (spr)
     return fmt::format(
         "SPR: yes (max Re λ(A) = {:.6g}; min λ(He G(jω)) = {:.6g} at ω = {:.6g} rad/s over {} "
@@ -179,6 +189,7 @@ Expected<SprVerdict> check_spr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
   v.frequency_ok = true;
   v.min_eig = std::numeric_limits<double>::infinity();
   v.min_weighted_eig = std::numeric_limits<double>::infinity();
+  v.max_weighted_eig = -std::numeric_limits<double>::infinity();
   std::string freq_reason;
   for (double w : omegas) {
     Eigen::MatrixXcd M = -T;
@@ -200,6 +211,7 @@ Expected<SprVerdict> check_spr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
       v.min_weighted_eig = weighted;
       v.min_weighted_omega = w;
     }
+    v.max_weighted_eig = std::max(v.max_weighted_eig, weighted);
     const auto noise = [&](Eigen::Index i) { return std::abs(G(i, i)); };
     if (v.frequency_ok && !positive_definite_scaled(Eigen::MatrixXcd(0.5 * (G + G.adjoint())),
                                                     noise, tol)) {

@@ -24,6 +24,7 @@ TEST_CASE("1/(s + a) is SPR with He G(jω) = a/(a² + ω²)", "[spr]") {
   CHECK(v->limit_min_eig == Approx(a).epsilon(1e-14));
   // (1 + ω²/a²) a/(a² + ω²) = 1/a for every ω: the weighted measure is flat.
   CHECK(v->min_weighted_eig == Approx(1.0 / a).epsilon(1e-9));
+  CHECK(v->weighted_constant());
   CHECK(v->reason.empty());
 }
 
@@ -52,6 +53,18 @@ TEST_CASE("(s + 1)/((s + 1)(s + 2)) family: SPR, weakly SPR, and not PR", "[spr]
   CHECK(v->spr);
   CHECK(v->dc_min_eig == Approx(0.5).epsilon(1e-14));
   CHECK(v->limit_min_eig == Approx(2.0).epsilon(1e-14));
+  // b = 1 cancels to 1/(s + 2): with ω_c = 2 the weighted measure is 1/2 at every ω.
+  CHECK(v->weighted_constant());
+  CHECK(v->min_weighted_eig == Approx(0.5).epsilon(1e-12));
+  // b = 1/2: (1 + ω²/4)(1 + 2.5ω²)/((ω² + 1)(ω² + 4)) = (1 + 2.5ω²)/(4(1 + ω²)), 1/4 .. 5/8.
+  C << 0.5, 1;
+  auto h = check_spr(A, B, C);
+  REQUIRE(h.ok());
+  CHECK(h->spr);
+  CHECK_FALSE(h->weighted_constant());
+  CHECK(h->min_weighted_eig == Approx(0.25).epsilon(1e-12));
+  CHECK(h->max_weighted_eig == Approx(0.625).epsilon(1e-6));
+  C << 1, 1;
   C << 3, 1;  // b = 3: Re G = 6/|den|² > 0 everywhere, but ~ 6/ω⁴: weakly SPR only
   auto w = check_spr(A, B, C);
   REQUIRE(w.ok());

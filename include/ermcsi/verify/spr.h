@@ -58,6 +58,10 @@ struct SprVerdict {
   /// strictly proper G, so its minimiser is the genuinely weakest frequency.
   double min_weighted_eig = 0;
   double min_weighted_omega = 0;
+  /// max over the grid of the same weighted measure. Equal to min_weighted_eig up to rounding
+  /// when λ_min(He G(jω)) = c/(1 + (ω/ω_c)²) exactly (the paper's design with d = ζ = 1 and
+  /// equal ω_n: c = 1/ω_n³), so that no frequency is weaker than another (weighted_constant()).
+  double max_weighted_eig = 0;
   double dc_min_eig = 0;          ///< λ_min(He G(0))
   double feedthrough_min_eig = 0; ///< λ_min(He D) (0 when D = 0)
   double cb_asymmetry = 0;        ///< ‖CB − (CB)ᵀ‖_F / ‖CB‖_F (strictly proper part of (3))
@@ -65,6 +69,10 @@ struct SprVerdict {
   std::string reason;             ///< empty when SPR, else the first failing condition
   /// With keep_samples: the grid (ω > 0 points only) and λ_min(He G(jω)) at each.
   std::vector<double> sample_omega, sample_min_eig;
+
+  /// True when the weighted measure varies by at most 1e-9 relative over the grid (rounding of
+  /// the 2x2..mn x mn Hermitian eigenproblem is ~1e-15; a genuine minimum differs far more).
+  bool weighted_constant() const;
 
   std::string BriefReport() const;
 };
