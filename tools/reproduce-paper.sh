@@ -20,7 +20,10 @@ run() {
 }
 run ermcsi-design synthesize --report reports/paper/design.md
 run ermcsi-verify filter --type 1 --report reports/paper/filters-type1.md
-run ermcsi-verify filter --type 2 --band 0,50 --report reports/paper/filters.md
+run ermcsi-verify filter --type 2 --band 0,50 --report reports/paper/filters-type2.md
+# Fig. 6(c) runs type 2 with γ = 0.04 (1/γ = 25 rad/s, inside the 50 rad/s band).
+run ermcsi-verify filter --type 2 --gamma 0.04 --band 0,50 \
+  --report reports/paper/filters-type2-gamma0.04.md
 run ermcsi-verify filter --type pi --report reports/paper/filters-pi.md
 # The PID the figures compare with is tuned per torque-limit regime, as the paper re-tuned it:
 # Fig. 5 (normal limits) and Figs. 6-7 (strict limits) read the gains tuned here.
@@ -35,7 +38,7 @@ for regime in normal strict; do
 done
 run ermcsi-tune simulate --paper-report reports/paper/simulation.md "${pid_flags[@]}"
 run ermcsi-tune run
-# Type 2 beside type 1: its G_P is never OSP (filters.md), so it is tuned with the waiver, flagged.
+# Type 2 beside type 1: its G_P is never OSP (filters-type2.md), so it is tuned with the waiver, flagged.
 run ermcsi-tune run --controller type2 --waive-osp --no-pid-baseline --max-evals 60 \
   --report reports/paper/tuning-type2.md
 # Robustness: 32 samples of payload, link masses, torque limits and noise seed, 3 controllers on

@@ -75,7 +75,7 @@ TEST_CASE("markdown helpers format tables and numbers", "[report][markdown]") {
   CHECK(fmt_sig(std::nan("")) == "n/a");
   CHECK(fmt_sig(-INFINITY) == "-inf");
   CHECK(fmt_sig(0.5) == "0.5");
-  CHECK(relative_link("reports/paper/filters.md", "reports/paper/figures/a.svg") == "figures/a.svg");
+  CHECK(relative_link("reports/paper/filters-type2.md", "reports/paper/figures/a.svg") == "figures/a.svg");
 }
 
 TEST_CASE("render_svg clips lines to the plot area", "[report][svg]") {
