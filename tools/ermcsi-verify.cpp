@@ -15,6 +15,7 @@
 #include "ermcsi/core/parse.h"
 #include "ermcsi/design/compensator.h"
 #include "ermcsi/report/filter_report.h"
+#include "ermcsi/sim/scenario.h"
 #include "ermcsi/verify/osp_conditions.h"
 #include "ermcsi/verify/paper_filters.h"
 #include "ermcsi/verify/passivity.h"
@@ -102,6 +103,17 @@ int run_filter(const FilterFlags& f, const CLI::App& sub, const std::string& com
     run.parameters = f.params;
     run.closed_form = *closed;
     filters = {pair->G_P, kf_path(pair->G_F, f.params.eps0)};
+    if (options.band) {
+      // The band is judged against the paper's noisy runs (Fig. 8): their reference model and
+      // their zero-order-held velocity noise.
+      auto sc = builtin_scenario("paper-noise");
+      if (!sc) return cli::report_error(kTool, sc.error());
+      auto e = band_evidence(options.band->second, 4.0 / sc->settling_time, sc->zeta,
+                             sc->noise.hold);
+      if (!e) return cli::report_error(kTool, e.error());
+      run.band_evidence = *e;
+      run.band_evidence_source = "scenario paper-noise (Fig. 8)";
+    }
   } else {
     if (sub.count("--num") == 0 || sub.count("--den") == 0)
       return cli::report_error(kTool, invalid_input("filter: --num and --den go together"));

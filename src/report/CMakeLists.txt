@@ -12,6 +12,7 @@ ermcsi_stage(report
     json_values.cpp
     design_report.cpp
     filter_report.cpp
+    filter_figures.cpp
     tuning_report.cpp
     tuning_report_sections.cpp
     simulation_report.cpp

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "ermcsi/report/svg_plot.h"
 #include "ermcsi/report/json_values.h"
+#include "filter_figures.h"
 
 namespace ermcsi {
 namespace {
@@ -74,77 +74,12 @@ std::string type_title(FilterType t) {
   return "";
 }
 
-std::string nyquist_svg(const FilterVerdict& v) {
-  Plot p;
-  const double rho0 = v.output_index.value;
-  p.title = std::isfinite(rho0) && rho0 != 0.0
-                ? fmt::format("Nyquist plot of {} with the disk of ρ* = {}", v.filter.name, sig(rho0))
-                : fmt::format("Nyquist plot of {} (no OSP disk: ρ* = {})", v.filter.name, index_text(v.output_index));
-  p.x_label = "Re G(jω)";
-  p.y_label = "Im G(jω)";
-  p.equal_aspect = true;
-  PlotSeries pos{"G(jω), ω > 0", {}, {}, "#1f77b4", false, false, false};
-  PlotSeries neg{"ω < 0 (mirror)", {}, {}, "#1f77b4", true, false, false};
-  for (size_t i = 0; i < v.grid.omega.size(); ++i) {
-    if (!std::isfinite(v.grid.re_g[i]) || !std::isfinite(v.grid.im_g[i])) continue;
-    pos.x.push_back(v.grid.re_g[i]);
-    pos.y.push_back(v.grid.im_g[i]);
-    neg.x.push_back(v.grid.re_g[i]);
-    neg.y.push_back(-v.grid.im_g[i]);
-  }
-  p.series = {pos, neg};
-  const double rho = v.output_index.value;
-  if (std::isfinite(rho) && rho != 0.0) {
-    // Re G >= ρ|G|²  ⇔  |G − 1/(2ρ)| <= 1/(2ρ) for ρ > 0 (inside), >= for ρ < 0 (outside).
-    p.circles.push_back({1.0 / (2 * rho), 0.0, 1.0 / (2 * std::fabs(rho)), "#d62728",
-                         rho > 0 ? fmt::format("OSP disk, ρ* = {}", sig(rho))
-                                 : fmt::format("excluded disk, ρ* = {} < 0", sig(rho))});
-  }
-  p.vlines = {0.0};
-  p.hlines = {0.0};
-  return render_svg(p);
-}
+std::string display_name(const FilterVerdict& v) { return markdown_symbols(v.filter.name); }
 
-std::string inverse_real_svg(const FilterVerdict& v) {
-  Plot p;
-  p.title = fmt::format("Re G(jω)/|G(jω)|² = Re[1/G(jω)] of {}", v.filter.name);
-  p.x_label = "ω [rad/s]";
-  p.y_label = "Re[1/G(jω)]";
-  p.log_x = true;
-  PlotSeries s{"Re[1/G(jω)] (grid)", {}, {}, "#1f77b4", false, false, false};
-  for (size_t i = 0; i < v.grid.omega.size(); ++i)
-    if (std::isfinite(v.grid.re_inv_g[i])) {
-      s.x.push_back(v.grid.omega[i]);
-      s.y.push_back(v.grid.re_inv_g[i]);
-    }
-  p.series = {s};
-  // When Re[1/G] → −∞ the fall would flatten everything else; show the positive part and the
-  // zero crossing instead (the curve is clipped, the text gives the exact values).
-  double top = 0.0, bottom = 0.0;
-  for (double y : s.y) {
-    top = std::max(top, y);
-    bottom = std::min(bottom, y);
-  }
-  if (top > 0.0 && bottom < -10.0 * top) {
-    p.y_min = -3.0 * top;
-    p.y_max = 1.5 * top;
-    // Points ~1e6 plot heights away render as stray strokes; park them just below the axis.
-    for (double& y : p.series[0].y) y = std::max(y, -3.3 * top);
-    p.series[0].label += ", clipped: falls to −∞";
-  }
-  if (std::isfinite(v.output_index.value) && v.output_index.value != 0.0) {
-    PlotSeries r{fmt::format("exact ρ* = {}", sig(v.output_index.value)),
-                 {v.grid.omega_min, v.grid.omega_max},
-                 {v.output_index.value, v.output_index.value},
-                 "#d62728", true, false, false};
-    p.series.push_back(r);
-  }
-  p.hlines = {0.0};
-  for (const auto& b : v.negative_real_bands) {
-    if (b.low > 0) p.vlines.push_back(b.low);
-    if (std::isfinite(b.high)) p.vlines.push_back(b.high);
-  }
-  return render_svg(p);
+// ρ* as a reader should see it: −∞ is no index at all.
+std::string rho_text(const IndexResult& r) {
+  if (std::isinf(r.value) && r.value < 0) return "none (−∞): not OSP";
+  return index_text(r);
 }
 
 std::string claim_text(const FilterRun& run) {
@@ -167,7 +102,7 @@ std::string claim_text(const FilterRun& run) {
     s += "Remark 1 of the paper claims that the 'PI' law β + α/s is **not** OSP (although SPR).\n\n";
   auto line = [&](const FilterVerdict* v, const std::string& what) {
     if (!v) return;
-    s += fmt::format("- **{}**, {}: **{}** — {}.\n", v->filter.name, what,
+    s += fmt::format("- **{}**, {}: **{}** — {}.\n", display_name(*v), what,
                      v->osp ? "OSP, the claim holds" : "NOT OSP", v->reason);
   };
   line(gp, "the proportional-gain filter of eq. (18)");
@@ -180,21 +115,64 @@ std::string claim_text(const FilterRun& run) {
                            : "it does NOT hold at these parameters");
     if (*run.type == FilterType::kType1)
       s += fmt::format(
-          "\nIn closed form (table below) the type-1 pair is OSP exactly when ε > 0, ε0 > 0 and "
-          "βε0 > α; ε = ε0 is not needed. Here βε0 = {} and α = {}. As Remark 2 says, the K_F "
+          "\nIn closed form (table below) the type-1 pair is OSP exactly when ε > 0, ε₀ > 0 and "
+          "βε₀ > α; ε = ε₀ is not needed. Here βε₀ = {} and α = {}. As Remark 2 says, the K_F "
           "path's condition is the stricter one (G_P needs only ε > 0). The paper writes "
-          "(1/(q+ε))G_f in the claim where eq. (19) has ε0; the check uses ε0.\n",
+          "(1/(q+ε))G_f in the claim where eq. (19) has ε₀; the check uses ε₀.\n",
           sig(run.parameters.beta * run.parameters.eps0), sig(run.parameters.alpha));
     if (*run.type == FilterType::kType2 && gp && !gp->osp)
       s += "\nType 2's G_P = β/(γ²q² + τγq + 1) has Re[1/G_P(jω)] = (1 − γ²ω²)/β, which tends to −∞: "
            "it is not OSP for any γ > 0 (its relative degree is 2). Re G_P(jω) < 0 on " +
            bands_text(gp->negative_real_bands) +
-           " rad/s. It *is* OSP on any band below 1/γ (see the band-restricted verdict when --band "
-           "is given), which is the most that can be claimed for it.\n";
+           fmt::format(
+               " rad/s (1/γ = {} rad/s at this γ; the paper's Fig. 6(c) uses γ = 0.04, 1/γ = 25 "
+               "rad/s). It *is* OSP on any band below 1/γ (see the band-restricted verdict when "
+               "--band is given), which is the most that can be claimed for it.\n",
+               sig(1.0 / run.parameters.gamma));
   } else {
     const bool holds = gp && !gp->osp;
     s += fmt::format("\n**Remark 1's claim that the PI law is not OSP: {}.**\n", holds ? "holds" : "does NOT hold");
   }
+  return s;
+}
+
+// Whether the band of a band-restricted verdict covers what drives the filters in the paper's
+// runs: the motion (reference-model bandwidth) and the measurement noise (its held spectrum).
+std::string band_evidence_text(const FilterRun& run) {
+  if (!run.band_evidence) return "";
+  const BandEvidence& e = *run.band_evidence;
+  std::string s = fmt::format("\n### Does the band cover what drives the filters?\n\nJudged against "
+                              "{}: the filters see the output error y_E, driven by the motion the "
+                              "loop follows and by the measured-velocity noise.\n\n",
+                              run.band_evidence_source);
+  s += markdown_table(
+      {"quantity", "value", "against the band [0, " + omega(e.band_high) + "] rad/s"},
+      {{"reference model (eq. 6) ω_n, ζ", fmt::format("{} rad/s, {}", sig(e.model_wn), sig(e.model_zeta)), ""},
+       {"its −3 dB bandwidth", fmt::format("{} rad/s", fmt_sig(e.model_bandwidth, 4)),
+        e.covers_model() ? fmt::format("covered ({}× inside)", fmt_sig(e.band_high / e.model_bandwidth, 3))
+                         : "**not covered**"},
+       {"noise hold time T_h", fmt::format("{} s", sig(e.noise_hold)), ""},
+       {"noise half-power frequency 2.783/T_h", fmt::format("{} rad/s", fmt_sig(e.noise_half_power, 4)),
+        e.band_high >= e.noise_half_power ? "inside" : "**outside**"},
+       {"noise first spectral null 2π/T_h", fmt::format("{} rad/s", fmt_sig(e.noise_first_null, 4)),
+        e.band_high >= e.noise_first_null ? "inside" : "**outside**"},
+       {"share of the noise power in the band", fmt::format("{} %", fmt_sig(100 * e.noise_power_in_band, 3)),
+        e.covers_noise() ? "covered (≥ 99 %)" : "**not covered** (< 99 %)"}});
+  s += "\nThe held noise's power spectrum is ∝ sinc²(ωT_h/2) (a white sequence held for T_h); the "
+       "share is (2/π)∫₀^{ω_b T_h/2} sinc² x dx.\n\n";
+  if (e.covers_model() && !e.covers_noise())
+    s += fmt::format(
+        "**Qualified.** The band covers the motion the loop is designed to follow, but {} % of the "
+        "noise power lies above {} rad/s, where the filters are driven too and where the "
+        "all-frequency verdict above applies. A band-restricted OSP verdict therefore supports the "
+        "Proposition for noise-free tracking only, not for the runs with measurement noise "
+        "(Figs. 8, 9).\n",
+        fmt_sig(100 * (1 - e.noise_power_in_band), 3), omega(e.band_high));
+  else if (!e.covers_model())
+    s += "**Not justified.** The band does not even cover the reference model's bandwidth.\n";
+  else
+    s += "**Justified.** The band covers the reference model's bandwidth and at least 99 % of the "
+         "noise power.\n";
   return s;
 }
 
@@ -294,7 +272,7 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
   if (run.type) {
     const auto& p = run.parameters;
     s += "## Parameters\n\n";
-    s += markdown_table({"α", "β", "ε", "ε0", "γ", "τ"},
+    s += markdown_table({"α", "β", "ε", "ε₀", "γ", "τ"},
                         {{sig(p.alpha), sig(p.beta),
                           *run.type == FilterType::kPi ? "0 (PI law)" : sig(p.eps), sig(p.eps0),
                           *run.type == FilterType::kType2 ? sig(p.gamma) : "(unused)",
@@ -307,20 +285,20 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
        "boundary and is *not* OSP), ν* = inf Re G(jω) (input passivity index).\n\n";
   std::vector<std::vector<std::string>> rows;
   for (const auto& v : run.verdicts)
-    rows.push_back({v.filter.name, tf_text(v.filter), v.stable ? "yes" : "no", v.osp ? "**yes**" : "**no**",
-                    index_text(v.output_index), omega(v.output_index.frequency), index_text(v.input_index),
+    rows.push_back({display_name(v), tf_text(v.filter), v.stable ? "yes" : "no", v.osp ? "**yes**" : "**no**",
+                    rho_text(v.output_index), omega(v.output_index.frequency), index_text(v.input_index),
                     omega(v.input_index.frequency), bands_text(v.negative_real_bands)});
   s += markdown_table({"filter", "G(s)", "stable", "OSP", "ρ*", "ρ* at ω [rad/s]", "ν*", "ν* at ω [rad/s]",
                        "Re G < 0 on ω ∈ [rad/s]"},
                       rows);
   s += "\nReasons:\n\n";
-  for (const auto& v : run.verdicts) s += fmt::format("- {}: {}.\n", v.filter.name, v.reason);
+  for (const auto& v : run.verdicts) s += fmt::format("- {}: {}.\n", display_name(v), v.reason);
 
   if (run.closed_form) {
     s += "\n## Exact conditions (closed form, derived in `include/ermcsi/verify/osp_conditions.h`)\n\n";
     std::vector<std::vector<std::string>> c;
     for (const auto& k : run.closed_form->conditions)
-      c.push_back({k.filter, k.condition, k.evaluated, k.holds ? "holds" : "**fails**"});
+      c.push_back({markdown_symbols(k.filter), markdown_symbols(k.condition), markdown_symbols(k.evaluated), k.holds ? "holds" : "**fails**"});
     s += markdown_table({"filter", "condition", "at these parameters", ""}, c);
     s += "\n";
     std::vector<std::vector<std::string>> f;
@@ -330,7 +308,8 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
         if (x.filter.name == cf->name) v = &x;
       if (!v) continue;
       const bool agree = cf->osp == v->osp;
-      f.push_back({cf->name, cf->formula, sig(cf->index), index_text(v->output_index),
+      f.push_back({markdown_symbols(cf->name), markdown_symbols(cf->formula), rho_text({cf->index, 0.0, false}),
+                   rho_text(v->output_index),
                    agree ? "yes" : "**NO**"});
     }
     s += markdown_table({"filter", "closed form", "ρ* (formula)", "ρ* (exact numeric)", "verdicts agree"}, f);
@@ -341,13 +320,13 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
   for (const auto& v : run.verdicts) {
     if (v.negative_real_bands.empty()) continue;
     any = true;
-    s += fmt::format("- {}: Re G(jω) < 0 (so Re[1/G] < 0 too) for ω ∈ {} rad/s.\n", v.filter.name,
+    s += fmt::format("- {}: Re G(jω) < 0 (so Re[1/G] < 0 too) for ω ∈ {} rad/s.\n", display_name(v),
                      bands_text(v.negative_real_bands));
   }
   if (!any) s += "No filter has a frequency with Re G(jω) < 0.\n";
   for (const auto& v : run.verdicts)
     if (!v.osp && v.negative_real_bands.empty())
-      s += fmt::format("- {} is not OSP without a negative-real band: {}.\n", v.filter.name, v.reason);
+      s += fmt::format("- {} is not OSP without a negative-real band: {}.\n", display_name(v), v.reason);
 
   bool banded = false;
   for (const auto& v : run.verdicts)
@@ -357,10 +336,11 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
     std::vector<std::vector<std::string>> b;
     for (const auto& v : run.verdicts)
       if (v.band)
-        b.push_back({v.filter.name, fmt::format("[{}, {}]", omega(v.band->band.low), omega(v.band->band.high)),
+        b.push_back({display_name(v), fmt::format("[{}, {}]", omega(v.band->band.low), omega(v.band->band.high)),
                      v.band->osp ? "yes" : "no", index_text(v.band->output_index),
                      omega(v.band->output_index.frequency), index_text(v.band->input_index)});
-    s += markdown_table({"filter", "band [rad/s]", "OSP in band", "ρ*_band", "at ω", "ν*_band"}, b);
+    s += markdown_table({"filter", "band [rad/s]", "OSP in band", "ρ*_band", "at ω [rad/s]", "ν*_band"}, b);
+    s += band_evidence_text(run);
   }
 
   s += "\n## Cross-check on a dense logarithmic grid\n\n";
@@ -368,9 +348,9 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
        "infima and must never fall below them.\n\n";
   std::vector<std::vector<std::string>> g;
   for (const auto& v : run.verdicts)
-    g.push_back({v.filter.name, std::to_string(v.grid.points),
+    g.push_back({display_name(v), std::to_string(v.grid.points),
                  fmt::format("[{}, {}]", sig(v.grid.omega_min), sig(v.grid.omega_max)),
-                 sig(v.grid.output_index.value), omega(v.grid.output_index.frequency), index_text(v.output_index),
+                 sig(v.grid.output_index.value), omega(v.grid.output_index.frequency), rho_text(v.output_index),
                  sig(v.grid.input_index.value), index_text(v.input_index),
                  v.grid.consistent ? "yes" : "**NO**"});
   s += markdown_table({"filter", "points", "ω range [rad/s]", "grid min Re[1/G]", "at ω", "exact ρ*",
@@ -387,14 +367,27 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
        "as exactly 0.\n";
 
   s += "\n## Figures\n\n";
+  if (!run.verdicts.empty()) {
+    const fs::path bode = fig_dir / (stem + "-bode.svg");
+    double band_high = 0.0;
+    for (const auto& v : run.verdicts)
+      if (v.band) band_high = v.band->band.high;
+    files.push_back({bode.string(), filter_bode_svg(run.verdicts, band_high)});
+    std::string names;
+    for (const auto& v : run.verdicts) names += (names.empty() ? "" : " and ") + display_name(v);
+    s += fmt::format("### Bode plot\n\n![Bode plot of {}]({})\n\nShaded: the frequencies where Re "
+                     "G(jω) < 0, i.e. the phase leaves [−90°, 90°] and the filter is not even "
+                     "passive there.\n\n",
+                     names, relative_link(md_path, bode.string()));
+  }
   for (const auto& v : run.verdicts) {
     const std::string base = stem + "-" + slug(v.filter.name);
     const fs::path nyq = fig_dir / (base + "-nyquist.svg");
     const fs::path inv = fig_dir / (base + "-re-inv.svg");
-    files.push_back({nyq.string(), nyquist_svg(v)});
-    files.push_back({inv.string(), inverse_real_svg(v)});
-    s += fmt::format("### {}\n\n![Nyquist plot of {}]({})\n\n![Re[1/G(jω)] of {}]({})\n\n", v.filter.name,
-                     v.filter.name, relative_link(md_path, nyq.string()), v.filter.name,
+    files.push_back({nyq.string(), filter_nyquist_svg(v)});
+    files.push_back({inv.string(), filter_inverse_real_svg(v)});
+    s += fmt::format("### {}\n\n![Nyquist plot of {}]({})\n\n![Re[1/G(jω)] of {}]({})\n\n", display_name(v),
+                     display_name(v), relative_link(md_path, nyq.string()), display_name(v),
                      relative_link(md_path, inv.string()));
   }
   bool notes = false;
@@ -403,8 +396,9 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
   if (notes) {
     s += "## Notes\n\n";
     for (const auto& v : run.verdicts)
-      for (const auto& n : v.notes) s += fmt::format("- {}: {}\n", v.filter.name, n);
+      for (const auto& n : v.notes) s += fmt::format("- {}: {}\n", display_name(v), n);
   }
+  s += provenance_footer(run.command);
   files.push_back({md_path, s});
   return files;
 }

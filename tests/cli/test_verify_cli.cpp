@@ -71,7 +71,7 @@ TEST_CASE("ermcsi-verify filter --num/--den and --band", "[cli][verify]") {
 }
 
 TEST_CASE("ermcsi-verify filter refuses bad input with exit 2 and writes nothing", "[cli][verify]") {
-  const std::string report = "/tmp/ermcsi-verify-cli-refused/filters.md";
+  const std::string report = "/tmp/ermcsi-verify-cli-refused/filters-type2.md";
   std::filesystem::remove_all("/tmp/ermcsi-verify-cli-refused");
   for (const std::string args :
        {"--num 1,0,0 --den 1,1",             // improper
@@ -98,20 +98,40 @@ TEST_CASE("ermcsi-verify filter refuses bad input with exit 2 and writes nothing
 TEST_CASE("ermcsi-verify filter --report writes the Markdown and its SVGs", "[cli][verify]") {
   const std::string dir = "/tmp/ermcsi-verify-cli-report";
   std::filesystem::remove_all(dir);
-  const auto r = run_command(verify() + " filter --type 2 --band 0,50 --report " + dir + "/filters.md");
+  const auto r = run_command(verify() + " filter --type 2 --band 0,50 --report " + dir + "/filters-type2.md");
   REQUIRE(r.exit_code == 1);
-  const std::string md = ermcsi_test::slurp(dir + "/filters.md");
+  const std::string md = ermcsi_test::slurp(dir + "/filters-type2.md");
   CHECK(md.find("ermcsi-verify filter --type 2 --band 0,50 --report") != std::string::npos);
   CHECK(md.find("does NOT hold") != std::string::npos);
   CHECK(md.find("Band-restricted") != std::string::npos);
+  // The band is judged against the paper-noise scenario's noise and reference model.
+  CHECK(md.find("scenario paper-noise (Fig. 8)") != std::string::npos);
   CHECK(md.find("nan") == std::string::npos);
-  for (const char* svg : {"filters-G_P-nyquist.svg", "filters-G_P-re-inv.svg",
-                          "filters-G_F-s-eps0-nyquist.svg", "filters-G_F-s-eps0-re-inv.svg"}) {
+  // The footer names the commit and the command that regenerate the report.
+  CHECK(md.find("**Provenance.**") != std::string::npos);
+  const std::string tail =
+      "```\nermcsi-verify filter --type 2 --band 0,50 --report " + dir + "/filters-type2.md\n```\n";
+  CHECK(md.size() > tail.size());
+  CHECK(md.compare(md.size() - tail.size(), tail.size(), tail) == 0);
+  for (const char* svg : {"filters-type2-G_P-nyquist.svg", "filters-type2-G_P-re-inv.svg",
+                          "filters-type2-G_F-s-eps0-nyquist.svg", "filters-type2-G_F-s-eps0-re-inv.svg",
+                          "filters-type2-bode.svg"}) {
     INFO(svg);
     const std::string text = ermcsi_test::slurp(dir + "/figures/" + svg);
     CHECK(text.rfind("<svg", 0) == 0);
     CHECK(md.find(std::string("figures/") + svg) != std::string::npos);
   }
+}
+
+TEST_CASE("ermcsi-verify filter: type 2 at Fig. 6(c)'s γ = 0.04 fails inside the 50 rad/s band",
+          "[cli][verify]") {
+  // Re G_P(jω) = β(1 − γ²ω²)/|D|² < 0 exactly for ω > 1/γ = 25 rad/s.
+  const auto r = run_command(verify() + " filter --type 2 --gamma 0.04 --band 0,50 --json");
+  REQUIRE(r.exit_code == 1);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["filters"][0]["osp"] == false);
+  CHECK(j["filters"][0]["band"]["osp"] == false);
+  CHECK(j["filters"][0]["negative_real_bands"][0][0].get<double>() == Approx(25.0).epsilon(1e-12));
 }
 
 TEST_CASE("ermcsi-verify spr: the paper's design triple and matrix files", "[cli][verify]") {

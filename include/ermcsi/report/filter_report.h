@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ermcsi/report/markdown.h"
+#include "ermcsi/verify/band_evidence.h"
 #include "ermcsi/verify/osp_conditions.h"
 #include "ermcsi/verify/paper_filters.h"
 #include "ermcsi/verify/passivity.h"
@@ -21,6 +22,10 @@ struct FilterRun {
   FilterParameters parameters;           ///< used when `type` is set
   std::vector<FilterVerdict> verdicts;   ///< in order; for --type: G_P, G_F/(s+eps0)
   std::optional<ClosedFormVerdict> closed_form;  ///< for --type runs
+  /// For --band with --type: what the band covers of the closed loop and the noise, and the
+  /// scenario that supplied them (the paper's Fig. 8 noise and reference model).
+  std::optional<BandEvidence> band_evidence;
+  std::string band_evidence_source;
 
   bool all_osp() const;
 };
