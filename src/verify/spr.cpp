@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <vector>
 
 #include "ermcsi/core/checks.h"
@@ -61,8 +62,14 @@ Status SprCheckOptions::Validate() const {
 }
 
 bool SprVerdict::weighted_constant() const {
+  // For a relative-degree-1 G, λ_min(He G(jω)) is ~(ω_c/ω)² times ‖G(jω)‖ at high ω: He G is the
+  // small real part left after G + Gᴴ cancels the large imaginary one, so its rounding is about
+  // ε (ω/ω_c)² relative (2.9e-8 at the paper's ω_max = 1e4 ω_c). A genuine variation (d ≠ 1 in
+  // section IV-C) is O(1).
+  const double ratio = omega_max / omega_scale;
+  const double tol = 100.0 * std::numeric_limits<double>::epsilon() * (1.0 + ratio * ratio);
   return std::isfinite(min_weighted_eig) && min_weighted_eig > 0.0 &&
-         max_weighted_eig - min_weighted_eig <= 1e-9 * max_weighted_eig;
+         max_weighted_eig - min_weighted_eig <= tol * max_weighted_eig;
 }
 
 std::string SprVerdict::BriefReport() const {

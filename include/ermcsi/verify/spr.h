@@ -70,8 +70,9 @@ struct SprVerdict {
   /// With keep_samples: the grid (ω > 0 points only) and λ_min(He G(jω)) at each.
   std::vector<double> sample_omega, sample_min_eig;
 
-  /// True when the weighted measure varies by at most 1e-9 relative over the grid (rounding of
-  /// the 2x2..mn x mn Hermitian eigenproblem is ~1e-15; a genuine minimum differs far more).
+  /// True when the weighted measure varies over the grid by no more than its rounding level,
+  /// 100 ε (1 + (ω_max/ω_c)²) relative (He G at high ω is a small real part left after
+  /// cancellation); a genuine variation is O(1).
   bool weighted_constant() const;
 
   std::string BriefReport() const;
