@@ -45,7 +45,7 @@ Expected<BandEvidence> band_evidence(double band_high, double wn, double zeta, d
   e.model_bandwidth = wn * std::sqrt(a + std::sqrt(a * a + 1.0));
   e.noise_hold = hold;
   e.noise_first_null = 2.0 * M_PI / hold;
-  e.noise_half_power = 2.0 * 1.3915573863 / hold;
+  e.noise_half_power = 2.0 * 1.39155737825151 / hold;
   e.noise_power_in_band = sinc2_power_fraction(0.5 * band_high * hold);
   return e;
 }

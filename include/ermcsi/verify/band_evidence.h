@@ -5,7 +5,7 @@
 //
 // Noise spectrum: a white sequence of variance σ² held for T_h seconds (random phase) has the
 // one-sided power spectral density S(ω) ∝ sinc²(ωT_h/2), sinc x = sin x / x; its first null is at
-// 2π/T_h, its half-power frequency at 2.7831/T_h (sinc² x = 1/2 at x = 1.39156), and the fraction
+// 2π/T_h, its half-power frequency at 2.7831/T_h (sinc² x = 1/2 at x = 1.391557), and the fraction
 // of its power below ω_b is (2/π) ∫₀^{ω_b T_h/2} sinc² x dx = (2/π)[Si(ω_b T_h) − sin²(ω_b T_h/2)/(ω_b T_h/2)].
 #pragma once
 
