@@ -40,7 +40,15 @@ std::string mark(double now, double before) {
   return now > before * (1 + kRegression) + 1e-12 ? " **worse**" : "";
 }
 
-std::string kind_name(ControllerKind k) { return k == ControllerKind::kPid ? "PID" : to_string(k); }
+// In prose: "type 1", "type 2", "PID" (to_string's "type1" stays in file names and JSON).
+std::string kind_name(ControllerKind k) {
+  switch (k) {
+    case ControllerKind::kPid: return "PID";
+    case ControllerKind::kType1: return "type 1";
+    case ControllerKind::kType2: return "type 2";
+    default: return to_string(k);
+  }
+}
 
 /// What the start point is called: the paper's parameters, or (PID) our hand-picked gains.
 std::string start_name(const TunedController& tc) {
@@ -306,7 +314,7 @@ std::string tuning_requirements_section(const TuningRunResult& run) {
   std::string md = "## Requirements\n\n";
   md += "Constraints on every tuning variant: a candidate that violates one is infeasible and "
         "never chosen. Margin = bound − value (negative = violated). A \"reference\" bound is "
-        "the value of the paper's " + to_string(run.problem.reference_controller) +
+        "the value of the paper's " + kind_name(run.problem.reference_controller) +
         " parameters on the same variant, raised to the floor where that value is below it: one "
         "yardstick for every controller tuned here, the PID baseline included. Where the paper's "
         "parameters do not sink at all, the margin is the floor itself. The sink is θ1's (the "
@@ -407,7 +415,7 @@ std::string tuning_validation_section(const TuningRunResult& run) {
   rows.push_back(mrow);
   md += markdown_table(header, rows);
   return md + "\nc is the variant cost normalised by the paper's " +
-         to_string(run.problem.reference_controller) +
+         kind_name(run.problem.reference_controller) +
          " parameters on that variant (1 = as good as the paper); \"worse\"/\"deeper\" compare "
          "with the paper column.\n\n";
 }
@@ -470,7 +478,7 @@ std::string tuning_problem_section(const TuningRunResult& run) {
     add("alpha", "α", b.filters.alpha);
     add("beta", "β", b.filters.beta);
     add("eps", "ε", b.filters.eps);
-    add("eps0", "ε0", b.filters.eps0);
+    add("eps0", "ε₀", b.filters.eps0);
     if (tc.kind == ControllerKind::kType2) {
       add("gamma", "γ", b.filters.gamma);
       add("tau", "τ", b.filters.tau);
@@ -510,11 +518,11 @@ std::string tuning_problem_section(const TuningRunResult& run) {
       "20/7.3 N m, paper-strict-slow the same with t_s = 0.35 s, paper-noise paper-normal with "
       "velocity noise (σ 2/3 rad/s, held 10 ms); the arm's own payload is 1 kg.\n\n",
       fmt_sig(w.iae), iae, fmt_sig(w.sink), fmt_sig(w.sink_floor), fmt_sig(w.windup),
-      fmt_sig(w.windup_floor), fmt_sig(w.effort), to_string(run.problem.reference_controller));
+      fmt_sig(w.windup_floor), fmt_sig(w.effort), kind_name(run.problem.reference_controller));
   md += fmt::format(
       "Stability conditions, checked on every candidate *before* it is simulated: d > 0.5 "
-      "(Q ≻ 0), ε, ε0 > 0, and the exact OSP check (`ermcsi-verify filter`) of G_P and "
-      "(1/(q+ε0))G_F (eqs. (18)–(19)){}. Simulations: CVODE at rtol {}, at most {} times the "
+      "(Q ≻ 0), ε, ε₀ > 0, and the exact OSP check (`ermcsi-verify filter`) of G_P and "
+      "(1/(q+ε₀))G_F (eqs. (18)–(19)){}. Simulations: CVODE at rtol {}, at most {} times the "
       "integrator steps the reference needed on the same variant (more = infeasible, \"too "
       "slow\"); residuals for the Ceres refinement: θ̄ − θ every {} s, scaled by the reference "
       "ISE.\n\n",
@@ -551,17 +559,26 @@ Plot cost_plot(const TunedController& tc, const std::string& title) {
   }
   if (std::isfinite(lo) && hi > lo) {
     p.log_y = hi / lo > 10.0;
-    const double pad = p.log_y ? 0.0 : 0.05 * (hi - lo);
+    const double pad = p.log_y ? 0.0 : 0.08 * (hi - lo);
     p.y_min = p.log_y ? lo / 1.2 : lo - pad;
     p.y_max = p.log_y ? hi * 1.2 : hi + pad;
   }
-  p.title += " (dotted: start | global | local | refine)";
-  long at = 0;  // stage boundaries as vertical lines
+  // Each stage's calls shaded and named in the legend (outside the data).
+  long at = 0;
   for (const auto& s : tc.optimization.stages) {
+    if (s.evaluations <= 0) continue;
+    const char* color = s.name == "global" ? "#2ca02c"
+                        : s.name == "local" ? "#ff7f0e"
+                        : s.name == "refine" ? "#9467bd"
+                                             : "#7f7f7f";
+    p.xbands.push_back({static_cast<double>(at) - 0.5, static_cast<double>(at + s.evaluations) - 0.5,
+                        color,
+                        s.evaluations == 1 ? fmt::format("{}: call {}", s.name, at)
+                                           : fmt::format("{}: calls {}–{}", s.name, at,
+                                                         at + s.evaluations - 1),
+                        0.10});
     at += s.evaluations;
-    p.vlines.push_back(static_cast<double>(at) - 0.5);
   }
-  if (!p.vlines.empty()) p.vlines.pop_back();
   return p;
 }
 
@@ -577,7 +594,7 @@ std::string stage_table(const TunedController& t) {
                     pipe_free(s.stop_reason) + extra, fmt_sig(s.wall_seconds, 3)});
   }
   std::string out = markdown_table({"stage", "algorithm", "calls/budget", "best before",
-                                    "best after", "improved", "stop", "wall s"},
+                                    "best after", "improved", "stop", "wall [s]"},
                                    rows);
   const auto& op = t.optimization;
   return out + fmt::format(
@@ -661,9 +678,11 @@ std::string tuning_stability_section(const TuningRunResult& run) {
   for (const auto* v : {tc.gp_verdict ? &*tc.gp_verdict : nullptr,
                         tc.kf_verdict ? &*tc.kf_verdict : nullptr}) {
     if (!v) continue;
-    rows.push_back({v->filter.name, v->stable ? "yes" : "no", v->osp ? "**yes**" : "**no**",
-                    fmt_sig(v->output_index.value, 6), fmt_sig(v->input_index.value, 6),
-                    pipe_free(v->reason)});
+    const double rho = v->output_index.value;
+    rows.push_back({markdown_symbols(v->filter.name), v->stable ? "yes" : "no",
+                    v->osp ? "**yes**" : "**no**",
+                    std::isinf(rho) && rho < 0 ? "none (−∞): not OSP" : fmt_sig(rho, 6),
+                    fmt_sig(v->input_index.value, 6), pipe_free(v->reason)});
   }
   return md + markdown_table({"filter", "stable", "OSP", "ρ*", "ν*", "reason"}, rows) + "\n";
 }
