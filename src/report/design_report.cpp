@@ -57,12 +57,13 @@ std::string weighted_text(const DesignResult& r) {
   std::string s = fmt::format(
       "constant: {} at every grid point (relative spread {}), so λ_min(He G(jω)) = {}/(1 + "
       "(ω/ω_c)²) exactly and no frequency is weaker than another",
-      fmt_sig(v.min_weighted_eig, 9),
+      fmt_sig(v.min_weighted_eig, 6),
       fmt_sig((v.max_weighted_eig - v.min_weighted_eig) / v.max_weighted_eig, 2),
       fmt_sig(v.min_weighted_eig, 6));
   double wn_max = 0.0;
   for (double w : r.model.wn) wn_max = std::max(wn_max, w);
-  if (wn_max > 0.0 && std::abs(v.min_weighted_eig * wn_max * wn_max * wn_max - 1.0) < 1e-9)
+  // To the 6 digits shown (the measure is itself rounded to ~ε (ω_max/ω_c)², see weighted_constant).
+  if (wn_max > 0.0 && std::abs(v.min_weighted_eig * wn_max * wn_max * wn_max - 1.0) < 1e-6)
     s += fmt::format(" (= 1/ω_n³ with ω_n = {} rad/s, as section IV-C's d = ζ = 1 gives)",
                      fmt_sig(wn_max, 6));
   return s;
