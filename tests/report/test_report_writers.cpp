@@ -75,7 +75,8 @@ TEST_CASE("design report: the constant weighted measure is called constant, with
   // Section IV-C with d = ζ = 1: He G_i(jω) = 1/(ω_n (ω_n² + ω²)), so (1 + (ω/ω_n)²) He G = 1/ω_n³.
   const double wn = 4.0 / 0.3;
   CHECK(d->spr_verdict.weighted_constant());
-  CHECK(d->spr_verdict.min_weighted_eig == Approx(1.0 / (wn * wn * wn)).epsilon(1e-12));
+  // The grid's top (1e4 ω_c) computes it to ~ε·1e8 (cancellation in He G), the rest exactly.
+  CHECK(d->spr_verdict.min_weighted_eig == Approx(1.0 / (wn * wn * wn)).epsilon(1e-7));
   CHECK(d->spr_verdict.max_weighted_eig == Approx(1.0 / (wn * wn * wn)).epsilon(1e-12));
   const std::string cmd = "ermcsi-design synthesize --report x/design.md";
   const auto files = design_report_files(*d, "x/design.md", cmd);
