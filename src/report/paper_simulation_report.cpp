@@ -93,12 +93,17 @@ std::string pid_text(const PaperReproduction& paper) {
   return md + "\n";
 }
 
+// ρ* in a table cell: "none (−∞)" when no finite index exists (the filter is not OSP for any ρ).
+std::string osp_index_text(double rho) {
+  return std::isfinite(rho) ? fmt_sig(rho, 3) : std::string("none, −∞");
+}
+
 std::string filters_text(const PaperReproduction& paper) {
   std::string md =
       "## Filter verdicts of the runs\n\nThe Proposition (section III-D) guarantees stability "
       "only when G_P and the K_F path (1/(q+ε₀))G_F are output strictly passive (OSP). Each run's "
       "own (α, β, γ, ε, ε₀) is checked exactly by the verify library (the method of "
-      "filters-type1.md and filters.md):\n\n";
+      "filters-type1.md and filters-type2.md):\n\n";
   std::vector<std::vector<std::string>> rows;
   for (const PaperRun& r : paper.runs) {
     const RunOspVerdict& v = r.osp;
@@ -111,9 +116,9 @@ std::string filters_text(const PaperReproduction& paper) {
     rows.push_back({r.id, v.type == FilterType::kType1 ? "type 1" : "type 2", fmt_sig(p.alpha, 3),
                     fmt_sig(p.beta, 3), v.type == FilterType::kType2 ? fmt_sig(p.gamma, 3) : "–",
                     fmt_sig(p.eps, 3), fmt_sig(p.eps0, 3),
-                    fmt::format("{} ({})", v.gp_osp ? "yes" : "**no**", fmt_sig(v.gp_index, 3)),
+                    fmt::format("{} ({})", v.gp_osp ? "yes" : "**no**", osp_index_text(v.gp_index)),
                     negative.empty() ? "none" : negative,
-                    fmt::format("{} ({})", v.kf_osp ? "yes" : "**no**", fmt_sig(v.kf_index, 3)),
+                    fmt::format("{} ({})", v.kf_osp ? "yes" : "**no**", osp_index_text(v.kf_index)),
                     v.osp() ? "yes" : "**no**"});
   }
   md += markdown_table({"run", "filters", "α", "β", "γ (s)", "ε (1/s)", "ε₀ (1/s)",

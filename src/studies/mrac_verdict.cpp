@@ -8,16 +8,16 @@ namespace ermcsi {
 
 std::vector<ControllerKnowledge> controller_knowledge() {
   return {
-      {"mrac",
+      {"MRAC",
        {"the robot's inertia M(q*) at a posture q* (B₀ = M(q*)⁻¹ of eq. (5))",
         "the robot's viscous damping D (A₀ of eq. (5))",
         "the matching condition: A₀ − B_E B₀ K = Ā and B_E B₀ K_r = B̄ solvable (the input "
         "reaches only the θ̈ rows, as in eq. (5))",
         "the reference model Ā, B̄ and C_E = B_Eᵀ P (eqs. (6), (14), (15))",
         "the δ-law weights α, β (eq. (1))"}},
-      {"type1 / type2",
+      {"type 1 / type 2",
        {"the reference model Ā, B̄ and C_E = B_Eᵀ P (eqs. (6), (14), (15))",
-        "the filter parameters α, β, ε, ε0 (and γ, τ for type 2) (eqs. (8), (21), (22))",
+        "the filter parameters α, β, ε, ε₀ (and γ, τ for type 2) (eqs. (8), (21), (22))",
         "no plant parameter: B(t) need only be symmetric positive definite (section III-A)"}},
   };
 }

@@ -52,7 +52,7 @@ TEST_CASE("controller_knowledge lists the plant knowledge MRAC takes and Er-MCSI
           "[studies][mrac]") {
   const std::vector<ControllerKnowledge> k = controller_knowledge();
   REQUIRE(k.size() == 2);
-  CHECK(k[0].controller == "mrac");
+  CHECK(k[0].controller == "MRAC");
   const auto mentions = [](const ControllerKnowledge& c, const std::string& what) {
     for (const std::string& n : c.needs)
       if (n.find(what) != std::string::npos) return true;
