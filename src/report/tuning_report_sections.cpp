@@ -187,7 +187,8 @@ std::string held_out_sentence(const TuningRunResult& run, std::size_t col,
   if (run.validation.empty() || col >= run.validation_labels.size()) return "";
   const HeldOut p = held_out(run, 0), t = held_out(run, col);
   if (t.failed || p.failed)
-    return "On the held-out runs some simulations failed (see Held-out validation).\n";
+    return "**The tuned parameters are not validated: some held-out simulations failed** (see "
+           "Held-out validation); treat the tuned values as provisional.\n";
   // Mean c per held-out scenario, and the scenarios where the tuned parameters lose.
   std::vector<std::pair<std::string, std::pair<double, int>>> per;
   for (const auto& r : run.validation) {
@@ -207,15 +208,16 @@ std::string held_out_sentence(const TuningRunResult& run, std::size_t col,
   }
   std::string s = fmt::format(
       "On the {} held-out runs (full length; payloads and noise seeds the tuning set does not "
-      "contain), {}'s mean variant cost is {} ({} vs the paper's 1): better on {}, worse on {}; "
-      "per scenario {}.",
-      t.rows, run.validation_labels[col], cost_text(t.mean), percent(t.mean, p.mean), t.better,
-      t.worse, list);
+      "contain), {}'s mean variant cost is {} ({} against {}'s {}; c = 1 is the reference "
+      "controller on the same run): better than {} on {}, worse on {}; per scenario {}.",
+      t.rows, run.validation_labels[col], cost_text(t.mean), percent(t.mean, p.mean),
+      run.validation_labels[0], cost_text(p.mean), run.validation_labels[0], t.better, t.worse,
+      list);
   const bool tuning_better = tc.tuned_cost < tc.paper_cost * (1 - kRegression);
   const bool held_better = t.mean < p.mean * (1 - kRegression) && worse.empty();
   if (tuning_better && !held_better)
     s += fmt::format(" **The held-out runs do not confirm the tuning-set gain**{}.",
-                     worse.empty() ? "" : ": the tuned parameters are worse than the paper's on " + worse);
+                     worse.empty() ? "" : ": the tuned parameters cost more than the reference (c > 1) on " + worse);
   else if (tuning_better)
     s += " The held-out runs confirm the tuning-set gain on every held-out scenario.";
   return s + "\n";

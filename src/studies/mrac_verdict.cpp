@@ -42,8 +42,10 @@ ClaimVerdict judge_mrac_knowledge(const SimulationResult* mrac, const Simulation
                                   const SimulationResult* type1) {
   ClaimVerdict c;
   c.controller = "MRAC (extra)";
-  c.test = "type 1's IAE <= MRAC's (true model) on both joints: reproduced; on one: partly; on "
-           "none: not reproduced";
+  c.test = "the knowledge part holds by construction (what each controller is given, listed "
+           "below the table); the runs decide whether type 1 does without it: type 1's IAE <= "
+           "MRAC's (true model) on both joints: reproduced; on one: partly; on none: not "
+           "reproduced. Not a tuned comparison: MRAC's δ-law weights are its defaults";
   c.would_change = "MRAC with the true model reaching a lower IAE than type 1 on a joint, or type 1 "
                    "needing a plant parameter to reach its IAE";
   c.claim =
@@ -79,6 +81,9 @@ ClaimVerdict judge_mrac_knowledge(const SimulationResult* mrac, const Simulation
       num(iae(type1, 0)), num(iae(type1, 1)), num(iae(mrac, 0)), num(iae(mrac, 1)),
       num(iae(wrong, 0)), num(iae(wrong, 1)), num(ratio), num(mrac->metrics.max_sink_theta1),
       num(type1->metrics.max_sink_theta1));
+  if (iae(wrong, 1) < iae(mrac, 1) || iae(wrong, 0) < iae(mrac, 0))
+    c.measured += ". The half model does better than the true one on a joint, so these IAEs do not "
+                  "measure the value of the knowledge itself";
   c.verdict = better == 2 ? Verdict::kReproduced
               : better == 1 ? Verdict::kPartly
                             : Verdict::kNotReproduced;

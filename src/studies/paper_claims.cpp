@@ -269,11 +269,20 @@ std::vector<ClaimVerdict> judge_fig6_early_sink(const SimulationResult* a,
       "θ1 sink after t = 4 s / whole run: type 2 γ 0.04 {} / {} rad ({}x), type 1 {} / {} rad, "
       "type 2 γ 0.01 {} / {} rad",
       num(lb), num(sb), num(lb / sb), num(la), num(sa), num(lb1), num(sb1));
-  early.test = "sink after t = 4 s below 0.3x the whole run's: reproduced; below 0.6x: partly";
-  early.verdict = below_thresholds(lb / sb, 0.3, 0.6);
-  early.would_change = early.verdict == Verdict::kReproduced
-                           ? fmt::format("a late sink of 0.3x or more ({} rad)", num(0.3 * sb))
-                           : fmt::format("a late sink below 0.3x ({} rad)", num(0.3 * sb));
+  // "Only early" needs the late sink small both against the run's own early sink and against
+  // type 1's late sink (type 1 sinks throughout): a large early sink alone must not pass it.
+  const auto ratio = [](double late, double ref) {
+    return ref > 0 ? late / ref : (late > 0 ? INFINITY : 0.0);
+  };
+  const double q = std::max(ratio(lb, sb), ratio(lb, la));
+  early.test = "sink after t = 4 s below 0.3x both the run's whole-run sink and type 1's sink "
+               "after 4 s: reproduced; below 0.6x both: partly; else not reproduced";
+  early.verdict = below_thresholds(q, 0.3, 0.6);
+  early.would_change =
+      early.verdict == Verdict::kReproduced
+          ? fmt::format("a late sink of {} rad or more", num(0.3 * std::min(sb, la)))
+          : fmt::format("a late sink below {} rad (0.3x of {} rad)", num(0.3 * std::min(sb, la)),
+                        num(std::min(sb, la)));
   early.numbers = numbers;
   return {prevents, early};
 }

@@ -186,7 +186,8 @@ TEST_CASE("Fig. 6(c): type 2 sinks more than type 1, but mostly early", "[studie
         "largest θ1 sink: type 2 γ 0.04 0.879 rad, type 1 0.602 rad: type 2 sinks more than "
         "type 1 (1.46x); type 2 γ 0.01 0.908 rad");
   CHECK(v[0].verdict == Verdict::kNotReproduced);
-  CHECK(v[1].verdict == Verdict::kReproduced);  // 0.248 / 0.879 = 0.28 < 0.3
+  // 0.248 / 0.879 = 0.28 < 0.3 of its own sink, but 0.248 / 0.602 = 0.41 of type 1's late sink
+  CHECK(v[1].verdict == Verdict::kPartly);
   CHECK(v[1].number("late_sink_type2") == 0.248);
   CHECK(v[1].number("sink_type2_g001") == 0.908);
 }
@@ -206,6 +207,9 @@ TEST_CASE("Fig. 6(c): thresholds 0.25x type 1's sink and 0.3x / 0.6x own sink", 
   CHECK(verdicts(2.0, 1.0, 0.3).second == Verdict::kPartly);
   CHECK(verdicts(2.0, 1.0, below(0.6)).second == Verdict::kPartly);
   CHECK(verdicts(2.0, 1.0, 0.6).second == Verdict::kNotReproduced);
+  // Small against its own early sink but not against type 1's late sink: at most partly.
+  CHECK(verdicts(0.5, 1.0, 0.2).second == Verdict::kPartly);        // 0.2 / 0.5 = 0.4
+  CHECK(verdicts(0.25, 1.0, 0.2).second == Verdict::kNotReproduced);  // 0.2 / 0.25 = 0.8
 }
 
 TEST_CASE("Fig. 6(c) early sink: a run without trajectory or incomplete is not judged",
