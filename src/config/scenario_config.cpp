@@ -136,6 +136,8 @@ Status read_simulator(const TableReader& t, SimulatorOptions* o) {
   ERMCSI_RETURN_IF_ERROR(t.get_bool("check_convergence", &o->check_convergence));
   ERMCSI_RETURN_IF_ERROR(t.get_bool("check_sensitivity", &o->check_sensitivity));
   ERMCSI_RETURN_IF_ERROR(t.get_bool("saturation_events", &o->saturation_events));
+  ERMCSI_RETURN_IF_ERROR(t.get_number("newton_convergence_coefficient",
+                                      &o->newton_convergence_coefficient));
   ERMCSI_RETURN_IF_ERROR(t.get_number("sensitivity_perturbation", &o->sensitivity_perturbation));
   return Status::Ok();
 }

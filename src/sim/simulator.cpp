@@ -26,6 +26,8 @@ Status SimulatorOptions::Validate() const {
   ERMCSI_RETURN_IF_ERROR(require_greater("atol_velocity", atol_velocity, 0.0));
   ERMCSI_RETURN_IF_ERROR(require_greater("atol_error_state", atol_error_state, 0.0));
   ERMCSI_RETURN_IF_ERROR(require_greater("atol_gain", atol_gain, 0.0));
+  ERMCSI_RETURN_IF_ERROR(require_in_range("newton_convergence_coefficient",
+                                          newton_convergence_coefficient, 0.0, 1.0, true, false));
   ERMCSI_RETURN_IF_ERROR(require_in_range("sample_rate", sample_rate, 0.0, 1e9));
   ERMCSI_RETURN_IF_ERROR(require_in_range("max_wall_seconds", max_wall_seconds, 0.0, 1e9));
   ERMCSI_RETURN_IF_ERROR(require_greater("divergence_angle", divergence_angle, 0.0));
@@ -205,6 +207,7 @@ Status integrate(const ClosedLoopModel& model, const SimulatorOptions& opt,
   CVodeSetMaxErrTestFails(s.cvode, 20);
   CVodeSetMaxConvFails(s.cvode, 50);
   CVodeSetMaxHnilWarns(s.cvode, -1);
+  CVodeSetNonlinConvCoef(s.cvode, opt.newton_convergence_coefficient);
   if (opt.linear_solver == LinearSolverKind::kSundialsDense) {
     s.A = SUNDenseMatrix(ny, ny, s.ctx);
     s.LS = SUNLinSol_Dense(s.y, s.A, s.ctx);

@@ -18,3 +18,24 @@ TEST_CASE("[simulator] saturation_events is read, and a non-boolean value is ref
   CHECK(bad.message().find("saturation_events") != std::string::npos);
   CHECK_FALSE(d.simulator.saturation_events);
 }
+
+TEST_CASE("[simulator] newton_convergence_coefficient is read and checked against (0, 1]",
+          "[config][simulator]") {
+  SimulationConfig c;
+  CHECK(c.simulator.newton_convergence_coefficient == 0.01);  // the measured default
+  REQUIRE(apply_simulation_toml("[simulator]\nnewton_convergence_coefficient = 0.1\n", "sim.toml",
+                                &c)
+              .ok());
+  CHECK(c.simulator.newton_convergence_coefficient == 0.1);
+  CHECK(c.simulator.Validate().ok());
+  for (const char* bad : {"0.0", "1.5", "-0.1", "nan"}) {
+    SimulatorOptions o;
+    SimulationConfig d;
+    const std::string text = std::string("[simulator]\nnewton_convergence_coefficient = ") + bad;
+    const Status read = apply_simulation_toml(text, "sim.toml", &d);
+    const Status status = read.ok() ? d.simulator.Validate() : read;
+    CAPTURE(bad, status.message());
+    CHECK_FALSE(status.ok());
+    CHECK(status.message().find("newton_convergence_coefficient") != std::string::npos);
+  }
+}

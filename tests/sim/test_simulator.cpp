@@ -320,3 +320,25 @@ TEST_CASE("saturation events are located where |u| crosses the limit in a tight 
   }
   CHECK(checked == 3);
 }
+
+TEST_CASE("the Newton coefficient reaches CVODE: 0.01 and CVODE's 0.1 both converge, with "
+          "different step sequences", "[sim][simulator]") {
+  // Over the first 4 s of paper-strict (two saturated reference edges) type 1, both values
+  // stay within the simulator's 1e-6 rad target of a run 100x tighter; their step counts
+  // differ, so the option is not ignored (simulator.h gives the whole-run measurement).
+  Scenario sc = short_scenario("paper-strict", 4.0);
+  const ControllerSpec spec = ControllerSpec::paper(ControllerKind::kType1);
+  SimulatorOptions tight = tighter_without_events(100.0);
+  SimulatorOptions cvode_default;
+  cvode_default.newton_convergence_coefficient = 0.1;
+  auto a = simulate_paper(sc, spec, SimulatorOptions{});
+  auto b = simulate_paper(sc, spec, cvode_default);
+  auto ref = simulate_paper(sc, spec, tight);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  REQUIRE(ref.ok());
+  INFO(a->FullReport() << b->FullReport());
+  CHECK(a->solver.steps != b->solver.steps);
+  CHECK(max_theta_diff(*a, *ref) < 1e-6);
+  CHECK(max_theta_diff(*b, *ref) < 1e-6);
+}

@@ -11,7 +11,8 @@
 //   [controller] kind, alpha, beta, eps, eps0, gamma, tau, d, kp, ki, kd, anti_windup,
 //                g_p_num, g_p_den, g_f_num, g_f_den (kind = "generalized")
 //   [simulator]  rtol, atol_angle, atol_velocity, atol_error_state, atol_gain, sample_rate,
-//                max_wall_seconds, check_convergence, output_interval, saturation_events
+//                max_wall_seconds, check_convergence, output_interval, saturation_events,
+//                newton_convergence_coefficient
 //   [robot]      urdf (path, relative to the file), base, tip, payload, gravity = [x, y, z],
 //                mass_scale, com_scale, inertia_scale (per link factors, InertialScales),
 //                damping (per joint, N m s/rad, replaces the URDF's <dynamics damping>)

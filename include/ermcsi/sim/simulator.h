@@ -69,6 +69,19 @@ struct SimulatorOptions {
   /// Where it does help: loose tolerances on the strict scenarios, e.g. paper-strict-slow at
   /// rtol 1e-10: type 1 2.9e-4 → 4.2e-8 rad, type 2 6.9e-6 → 7.8e-8 rad (4–10 % fewer steps).
   bool saturation_events = false;
+  /// Safety factor of CVODE's Newton iteration (CVodeSetNonlinConvCoef), (0, 1]: the iteration
+  /// stops once its error estimate is below this fraction of the local error tolerance. CVODE's
+  /// own default is 0.1; at rtol 1e-12 the iteration error it leaves spoils the local error
+  /// estimates (10,292 error-test failures on paper-normal type 2), and 0.01 halves those
+  /// failures. Measured over rtol ∈ {0.8, 0.9, 1, 1.1, 1.25}·1e-12 on paper-normal, paper-strict
+  /// and paper-strict-slow × type 1, type 2 γ 0.01 / 0.04 and the PID, each against its run at
+  /// rtol and atols / 100 (README, simulator section): 0.01 takes 39 % fewer steps on type 1,
+  /// 12–17 % on type 2 γ 0.01, 31 % on γ 0.04 and as many on the PID, and its largest error is
+  /// equal or smaller (type 1 on paper-strict: 2.0e-7 → 2.3e-9 rad), except paper-normal type 2
+  /// γ 0.04, which misses 1e-6 rad at either value (3.5e-5 / 3.6e-5 rad: that run amplifies a
+  /// 1e-10 rad change of θ1(0) about 860-fold). Tighter than 0.01 costs Newton iterations (0.003:
+  /// 10 % more RHS evaluations for 2 % fewer steps).
+  double newton_convergence_coefficient = 0.01;
   JacobianMode jacobian = JacobianMode::kAnalytic;
   LinearSolverKind linear_solver = LinearSolverKind::kSchur;
   /// Controller sample rate, Hz; 0 = continuous-time controller. Sampled-data mode holds the
