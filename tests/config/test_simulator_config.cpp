@@ -19,8 +19,8 @@ TEST_CASE("[simulator] saturation_events is read, and a non-boolean value is ref
   CHECK_FALSE(d.simulator.saturation_events);
 }
 
-TEST_CASE("[simulator] newton_convergence_coefficient is read and checked against (0, 1]",
-          "[config][simulator]") {
+TEST_CASE("[simulator] newton_convergence_coefficient is read, and values outside 0 < c <= 1 "
+          "are refused", "[config][simulator]") {
   SimulationConfig c;
   CHECK(c.simulator.newton_convergence_coefficient == 0.01);  // the measured default
   REQUIRE(apply_simulation_toml("[simulator]\nnewton_convergence_coefficient = 0.1\n", "sim.toml",
