@@ -68,6 +68,9 @@ struct SimulatorOptions {
   ///    looser rtol that was the point of the events is not available for every controller.
   /// Where it does help: loose tolerances on the strict scenarios, e.g. paper-strict-slow at
   /// rtol 1e-10: type 1 2.9e-4 → 4.2e-8 rad, type 2 6.9e-6 → 7.8e-8 rad (4–10 % fewer steps).
+  /// (Measured with CVODE's Newton factor 0.1. At the default 0.01 the noise-free picture is the
+  /// same, 2–7 % fewer steps; on paper-noise and paper-windup events save 4–10 % of the steps,
+  /// and type 2 γ 0.04 improves from 3e-6 to 1.6e-7 rad: worth turning on there. README.)
   bool saturation_events = false;
   /// Safety factor of CVODE's Newton iteration (CVodeSetNonlinConvCoef), (0, 1]: the iteration
   /// stops once its error estimate is below this fraction of the local error tolerance. CVODE's
