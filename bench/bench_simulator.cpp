@@ -1,8 +1,10 @@
 // Speed of the closed-loop simulator: the 20 s paper-normal type-2 run at the default tolerances
 // with each linear solver, and its θ error against a converged run (rtol and every atol 100x
 // tighter). Reported as counters: best_s (the solve), steps, RHS evaluations, error_rad, µs per
-// step, and x_lsoda, the speed-up over the 6.1 s that SciPy's LSODA (rtol 1e-10) needed for the
-// same run's solve alone on this machine (6.1–9.2 s measured; the lower end is used). csv_output:
+// step, and on the paper-normal type-2 rows x_lsoda = lsoda_s / best_s, the speed-up over SciPy's
+// LSODA (rtol 1e-10) solving the same run: lsoda_s is $ERMCSI_LSODA_SECONDS, which
+// `/usr/bin/python3 bench/scipy_reference.py` measures in the same window and prints with this
+// command, or else the 6.1 s of an earlier one-off measurement. csv_output:
 // the time to format that run's 1 ms trajectory as `simulate --csv` does and write it to a file,
 // also as a fraction of the solve (csv_fraction; the target is <= 0.10).
 #include <benchmark/benchmark.h>
@@ -11,7 +13,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include "ermcsi/core/file_io.h"
 #include "ermcsi/report/simulation_report.h"
@@ -36,7 +41,23 @@ const SimulationResult& converged() {
   return r;
 }
 
-constexpr double kLsodaSeconds = 6.1;
+// SciPy LSODA's solve time for the 20 s paper-normal type-2 run, s. The default is the lower end
+// of 6.1–9.2 s measured once by a script that no longer exists; the VM's vCPU speed swings up to
+// 1.7x between hours, so a ratio is honest only with ERMCSI_LSODA_SECONDS measured beside this
+// run by bench/scipy_reference.py.
+constexpr double kDefaultLsodaSeconds = 6.1;
+double g_lsoda_seconds = kDefaultLsodaSeconds;
+
+// ERMCSI_LSODA_SECONDS: unset = the default; a number in (0, 1e6] s; anything else = nullopt.
+std::optional<double> lsoda_seconds_from_environment() {
+  const char* text = std::getenv("ERMCSI_LSODA_SECONDS");
+  if (!text) return kDefaultLsodaSeconds;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(v) || !(v > 0.0) || v > 1e6)
+    return std::nullopt;
+  return v;
+}
 double g_type2_best = 0.0;  // the type-2 Schur solve's best time, for csv_fraction
 
 void run(benchmark::State& state, LinearSolverKind ls, ControllerKind kind, const char* scenario) {
@@ -56,10 +77,12 @@ void run(benchmark::State& state, LinearSolverKind ls, ControllerKind kind, cons
   }
   state.counters["best_s"] = best;
   state.counters["us_per_step"] = 1e6 * best / static_cast<double>(last.solver.steps);
-  state.counters["x_lsoda"] = kLsodaSeconds / best;
-  if (kind == ControllerKind::kType2 && ls == LinearSolverKind::kSchur &&
-      std::string(scenario) == "paper-normal")
-    g_type2_best = best;
+  const bool lsoda_run = kind == ControllerKind::kType2 && std::string(scenario) == "paper-normal";
+  if (lsoda_run) {  // the LSODA time is for this run only
+    state.counters["lsoda_s"] = g_lsoda_seconds;
+    state.counters["x_lsoda"] = g_lsoda_seconds / best;
+  }
+  if (lsoda_run && ls == LinearSolverKind::kSchur) g_type2_best = best;
   state.counters["steps"] = static_cast<double>(last.solver.steps);
   state.counters["rhs_evals"] = static_cast<double>(last.solver.rhs_evaluations);
   state.counters["jac_evals"] = static_cast<double>(last.solver.jacobian_evaluations);
@@ -153,4 +176,19 @@ BENCHMARK_CAPTURE(run, type2_noise_schur, LinearSolverKind::kSchur, ControllerKi
 
 BENCHMARK(csv_output)->Unit(benchmark::kMillisecond)->Iterations(5);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const std::optional<double> lsoda = lsoda_seconds_from_environment();
+  if (!lsoda) {
+    std::fprintf(stderr,
+                 "bench_simulator: ERMCSI_LSODA_SECONDS: '%s' is not a number of seconds in "
+                 "the allowed range (0, 1e6]\n",
+                 std::getenv("ERMCSI_LSODA_SECONDS"));
+    return 2;
+  }
+  g_lsoda_seconds = *lsoda;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -103,3 +103,18 @@ if(TARGET ermcsi_python)
       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ERMCSI_SOURCE_DIR=${PROJECT_SOURCE_DIR};ERMCSI_TOOLS_DIR=${PROJECT_BINARY_DIR}/tools")
   endforeach()
 endif()
+
+# bench/scipy_reference.py times SciPy's LSODA on a NumPy port of the paper closed loop; the
+# port must keep modelling what the simulator does. θ over 2 s of paper-normal type 2 (4
+# reference edges, saturated starts) agrees to ~1e-7 rad (both solvers' error); the bound 1e-6
+# rad is 10x that, while a modelling slip (a parameter off by 1 %, a filter state mis-scaled)
+# moves θ by 1e-3 or more. Needs Debian's python3-scipy; without it the script exits 77: skipped.
+if(EXISTS /usr/bin/python3 AND TARGET ermcsi-tune AND TARGET ermcsi-design)
+  set(scipy_reference_test "bench: scipy_reference.py's NumPy closed loop agrees with the simulator")
+  add_test(NAME "${scipy_reference_test}"
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/scipy_reference.py --validate-only
+                   --duration 2 --bound 1e-6 --tune $<TARGET_FILE:ermcsi-tune>
+                   --design-tool $<TARGET_FILE:ermcsi-design>)
+  set_tests_properties("${scipy_reference_test}" PROPERTIES SKIP_RETURN_CODE 77 LABELS bench
+                       TIMEOUT 300)
+endif()
