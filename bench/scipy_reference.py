@@ -320,7 +320,7 @@ class CountingLSODA(LSODA):
         return super()._step_impl()
 
 
-def simulate_lsoda(loop, duration, rtol, jacobian):
+def simulate_lsoda(loop, duration, rtol, jacobian, atol_scale=1.0):
     """Segment by segment between reference edges (each a fresh LSODA start, as our simulator
     restarts CVODE there), θ on the 1 ms grid. Returns (θ grid (K x 2), stats)."""
     count = int(math.floor(duration / OUTPUT_INTERVAL + 1e-9)) + 1
@@ -330,7 +330,7 @@ def simulate_lsoda(loop, duration, rtol, jacobian):
     bounds = [0.0] + reference_edges(duration) + [duration]
     CountingLSODA.steps = 0
     stats = dict(nfev=0, njev=0, nlu=0, segments=0)
-    atol = loop.atol()
+    atol = loop.atol() * atol_scale
     for a, b in zip(bounds[:-1], bounds[1:]):
         mid = 0.5 * (a + b)
         loop.set_reference([square(j, mid) for j in REFERENCE])
@@ -415,11 +415,12 @@ def check_fast_rhs(loop, samples=50):
         raise Fail(f"rhs() and rhs_reference() differ by {worst:.3g} (relative)")
 
 
-def validate(loop, tool, kind, duration, rtol, bound, jacobian):
+def validate(loop, args):
     check_fast_rhs(loop)
-    t_ours, th_ours = our_theta(tool, kind, duration)
+    kind, duration, bound = args.controller, args.duration, args.bound
+    t_ours, th_ours = our_theta(args.tune, kind, duration)
     t0 = time.perf_counter()
-    th_lsoda, stats = simulate_lsoda(loop, duration, rtol, jacobian)
+    th_lsoda, stats = simulate_lsoda(loop, duration, args.rtol, args.jacobian, args.atol_scale)
     seconds = time.perf_counter() - t0
     if th_ours.shape != th_lsoda.shape:
         raise Fail(f"grid sizes differ: ours {th_ours.shape[0]} samples, LSODA {th_lsoda.shape[0]}")
@@ -440,23 +441,23 @@ def validate(loop, tool, kind, duration, rtol, bound, jacobian):
 def part_simulation(args):
     design = design_json(args.design_tool)
     loop = ClosedLoop(design, args.controller)
-    first, stats = validate(loop, args.tune, args.controller, args.duration, args.rtol, args.bound,
-                            args.jacobian)
+    first, stats = validate(loop, args)
     if args.validate_only:
         return
     before = our_timing(args.tune, args.controller, args.duration, args.our_runs)
     times = [first]
     for _ in range(args.repeats - 1):
         t0 = time.perf_counter()
-        simulate_lsoda(loop, args.duration, args.rtol, args.jacobian)
+        simulate_lsoda(loop, args.duration, args.rtol, args.jacobian, args.atol_scale)
         times.append(time.perf_counter() - t0)
     after = our_timing(args.tune, args.controller, args.duration, args.our_runs)
     best = min(times)
     ours = min(before + after)
-    print(f"SciPy LSODA (rtol {args.rtol:g}, {args.duration:g} s paper-normal {args.controller}): "
-          f"best {best:.3f} s of {len(times)} ({', '.join(f'{t:.3f}' for t in times)}); "
-          f"{stats['steps']} steps, {stats['nfev']} RHS evaluations (with its finite-difference "
-          f"Jacobian columns), {stats['njev']} Jacobians, {stats['nlu']} LU, "
+    fd = " (with the finite-difference Jacobian columns)" if args.jacobian == "lsoda" else ""
+    print(f"SciPy LSODA (rtol {args.rtol:g}, atols {args.atol_scale:g} x ours, {args.jacobian} "
+          f"Jacobian; {args.duration:g} s paper-normal {args.controller}): best {best:.3f} s of "
+          f"{len(times)} ({', '.join(f'{t:.3f}' for t in times)}); {stats['steps']} steps, "
+          f"{stats['nfev']} RHS evaluations{fd}, {stats['njev']} Jacobians, {stats['nlu']} LU, "
           f"{stats['segments']} segments")
     print(f"ermcsi (CVODE, defaults): best {ours[0]:.3f} s, {ours[1]} steps; before "
           f"{', '.join(f'{s:.3f}' for s, _ in before)} s, after "
@@ -503,8 +504,10 @@ def loaded_linear_algebra():
 def alternatives(name):
     proc = subprocess.run(["update-alternatives", "--display", name], capture_output=True,
                           text=True)
-    lines = proc.stdout.strip().splitlines()
-    return lines[1].strip() if proc.returncode == 0 and len(lines) > 1 else "not registered"
+    for line in proc.stdout.splitlines():
+        if "currently points to" in line:
+            return line.split("currently points to")[1].strip()
+    return "not registered"
 
 
 def part_lyapunov(args):
@@ -546,6 +549,9 @@ def parse_args(argv):
     p.add_argument("--duration", type=float, default=20.0,
                    help="simulated time in s, (0, 1e4], a whole number of ms (default 20)")
     p.add_argument("--rtol", type=float, default=1e-10, help="LSODA rtol, [1e-13, 1e-2]")
+    p.add_argument("--atol-scale", type=float, default=1.0,
+                   help="LSODA's atols = SimulatorOptions' defaults times this, [1e-3, 1e6] "
+                        "(default 1)")
     p.add_argument("--bound", type=float, default=1e-5,
                    help="allowed max |θ_ours − θ_LSODA| in rad, (0, 1] (default 1e-5)")
     p.add_argument("--repeats", type=int, default=3, help="LSODA solves timed, [1, 100]")
@@ -564,6 +570,7 @@ def parse_args(argv):
                "(0, 1e4] s, a whole number of ms"),
               ("--rtol", 1e-13 <= a.rtol <= 1e-2, "[1e-13, 1e-2]"),
               ("--bound", 0.0 < a.bound <= 1.0, "(0, 1] rad"),
+              ("--atol-scale", 1e-3 <= a.atol_scale <= 1e6, "[1e-3, 1e6]"),
               ("--repeats", 1 <= a.repeats <= 100, "[1, 100]"),
               ("--our-runs", 1 <= a.our_runs <= 100, "[1, 100]"),
               ("--lyap-repeats", 1 <= a.lyap_repeats <= 1000, "[1, 1000]")]
