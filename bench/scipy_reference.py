@@ -496,6 +496,8 @@ def loaded_linear_algebra():
     with open("/proc/self/maps") as maps:
         for line in maps:
             path = line.split()[-1]
+            if "-packages/" in path:
+                continue  # SciPy's and NumPy's own wrappers, not the library under them
             if re.search(r"(blas|lapack|openblas|mkl|atlas)", os.path.basename(path)):
                 libs.add(os.path.realpath(path))
     return sorted(libs)
@@ -508,6 +510,18 @@ def alternatives(name):
         if "currently points to" in line:
             return line.split("currently points to")[1].strip()
     return "not registered"
+
+
+def ours_lyapunov(bench):
+    """bench_lyapunov's solves in the same window (its own names and sizes), if it is built."""
+    if not (os.path.isfile(bench) and os.access(bench, os.X_OK)):
+        print(f"(bench_lyapunov not found at {bench}: build it for our side of the comparison)")
+        return
+    out = json.loads(run_tool([bench, "--benchmark_format=json"], "bench_lyapunov"))
+    for b in out["benchmarks"]:
+        seconds = b["real_time"] * {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
+        unit = f"{seconds * 1e6:.2f} us" if seconds < 1e-3 else f"{seconds * 1e3:.3f} ms"
+        print(f"ermcsi {b['name']}: {unit} per call")
 
 
 def part_lyapunov(args):
@@ -526,6 +540,7 @@ def part_lyapunov(args):
               f"residual {residual:.2g})")
         if not residual < 1e-10:
             raise Fail(f"the {n}x{n} SciPy solution has relative residual {residual:.2g}")
+    ours_lyapunov(args.bench_lyapunov)
     print("BLAS/LAPACK mapped into this process: " + ", ".join(loaded_linear_algebra()))
     for name in ("libblas.so.3-x86_64-linux-gnu", "liblapack.so.3-x86_64-linux-gnu"):
         print(f"update-alternatives {name}: {alternatives(name)}")
@@ -564,6 +579,8 @@ def parse_args(argv):
     p.add_argument("--design-tool", default=os.path.join(build, "tools", "ermcsi-design"))
     p.add_argument("--bench", default=os.path.join(build, "bench", "bench_simulator"),
                    help="bench_simulator path, for the printed command")
+    p.add_argument("--bench-lyapunov", default=os.path.join(build, "bench", "bench_lyapunov"),
+                   help="bench_lyapunov path, run beside SciPy's solves if it exists")
     a = p.parse_args(argv)
     ms = a.duration / OUTPUT_INTERVAL
     checks = [("--duration", 0.0 < a.duration <= 1e4 and abs(ms - round(ms)) < 1e-6,
