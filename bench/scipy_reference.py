@@ -5,6 +5,7 @@ Usage (Debian's Python, which has python3-scipy and python3-numpy; the `python3`
 PATH may not have them):
 
     /usr/bin/python3 bench/scipy_reference.py                 # both parts, 20 s run
+    /usr/bin/python3 bench/scipy_reference.py --atol-scale 100   # LSODA at ~1e-6 rad, ~10 s
     /usr/bin/python3 bench/scipy_reference.py --validate-only --duration 2   # the ctest entry
     /usr/bin/python3 bench/scipy_reference.py --part lyapunov
 
@@ -19,6 +20,11 @@ PATH may not have them):
    timed (best of --repeats) and our binary is run right before and after it, so one command
    gives both sides of the ratio in the same load window. It prints the bench_simulator command
    that turns that LSODA time into the x_lsoda counter.
+   The Jacobian is analytic by default (as our simulator's; --jacobian lsoda lets LSODA take
+   finite differences, one RHS call per state). At our own atols LSODA thrashes in the segments
+   where joint 1 steps up (a Jacobian and LU nearly every step, the count doubling every period:
+   ~1e6 steps and ~5 min for 20 s, θ within ~1e-7 rad of ours); at atols 100x ours it takes
+   ~1.2e5 steps and agrees to ~8e-7 rad, at 1000x ~8.5e4 steps and 3e-6 rad. --atol-scale picks.
 2. Lyapunov: scipy.linalg.solve_continuous_lyapunov on the paper's 4x4 Ā and on dense Hurwitz
    matrices of order 14, 60 and 100 built with bench_lyapunov.cpp's recipe, and which BLAS/LAPACK
    SciPy runs on.
