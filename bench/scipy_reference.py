@@ -54,7 +54,7 @@ except ImportError as missing:  # CI images without python3-scipy skip, they do 
           "Debian's python3-scipy)", file=sys.stderr)
     sys.exit(77)
 
-SKIP, FAILED = 77, 1
+FAILED = 1  # exit status of a failed check (77, skipped, is above)
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # SimulatorOptions' defaults (include/ermcsi/sim/simulator.h) for the states of each group.
