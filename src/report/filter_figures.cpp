@@ -74,7 +74,7 @@ Plot nyquist_linear(const FilterVerdict& v, const std::vector<std::size_t>& idx)
   const bool disk = std::isfinite(rho) && rho != 0.0;
   p.title = disk ? fmt::format("Linear view with the OSP disk of ρ* = {}", sig(rho))
                  : fmt::format("Linear view (no OSP disk: ρ* = {})",
-                               std::isinf(rho) && rho < 0 ? "−∞, not OSP" : index_text(v.output_index));
+                               std::isinf(rho) && rho < 0 ? rho_star_text(rho) : index_text(v.output_index));
   p.x_label = "Re G(jω)";
   p.y_label = "Im G(jω)";
   PlotSeries pos{"G(jω), ω > 0", {}, {}, "#1f77b4", false, false, false};

@@ -76,9 +76,9 @@ std::string type_title(FilterType t) {
 
 std::string display_name(const FilterVerdict& v) { return markdown_symbols(v.filter.name); }
 
-// ρ* as a reader should see it: −∞ is no index at all.
+// ρ* as a reader should see it: −∞ is no index at all (rho_star_text's wording).
 std::string rho_text(const IndexResult& r) {
-  if (std::isinf(r.value) && r.value < 0) return "none (−∞): not OSP";
+  if (std::isinf(r.value) && r.value < 0) return rho_star_text(r.value);
   return index_text(r);
 }
 

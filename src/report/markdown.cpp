@@ -47,6 +47,11 @@ std::string fmt_sig(double value, int digits) {
   return fmt::format("{:.{}g}", value, digits);
 }
 
+std::string rho_star_text(double rho, int digits) {
+  if (std::isinf(rho)) return rho < 0 ? "−∞, no finite index" : "∞";
+  return fmt_sig(rho, digits);
+}
+
 std::string fmt_matrix(const Eigen::MatrixXd& m, int digits) {
   std::vector<std::string> cells;
   size_t width = 0;

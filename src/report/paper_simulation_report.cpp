@@ -93,11 +93,6 @@ std::string pid_text(const PaperReproduction& paper) {
   return md + "\n";
 }
 
-// ρ* in a table cell: "none (−∞)" when no finite index exists (the filter is not OSP for any ρ).
-std::string osp_index_text(double rho) {
-  return std::isfinite(rho) ? fmt_sig(rho, 3) : std::string("none, −∞");
-}
-
 std::string filters_text(const PaperReproduction& paper) {
   std::string md =
       "## Filter verdicts of the runs\n\nThe Proposition (section III-D) guarantees stability "
@@ -116,9 +111,9 @@ std::string filters_text(const PaperReproduction& paper) {
     rows.push_back({r.id, v.type == FilterType::kType1 ? "type 1" : "type 2", fmt_sig(p.alpha, 3),
                     fmt_sig(p.beta, 3), v.type == FilterType::kType2 ? fmt_sig(p.gamma, 3) : "–",
                     fmt_sig(p.eps, 3), fmt_sig(p.eps0, 3),
-                    fmt::format("{} ({})", v.gp_osp ? "yes" : "**no**", osp_index_text(v.gp_index)),
+                    fmt::format("{} ({})", v.gp_osp ? "yes" : "**no**", rho_star_text(v.gp_index, 3)),
                     negative.empty() ? "none" : negative,
-                    fmt::format("{} ({})", v.kf_osp ? "yes" : "**no**", osp_index_text(v.kf_index)),
+                    fmt::format("{} ({})", v.kf_osp ? "yes" : "**no**", rho_star_text(v.kf_index, 3)),
                     v.osp() ? "yes" : "**no**"});
   }
   md += markdown_table({"run", "filters", "α", "β", "γ (s)", "ε (1/s)", "ε₀ (1/s)",

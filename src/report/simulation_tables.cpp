@@ -125,11 +125,6 @@ std::string numerics_table(const std::vector<TableRun>& runs) {
                         rows);
 }
 
-// ρ* in prose: "−∞, no finite index" when the filter is not OSP for any ρ.
-static std::string run_rho_text(double rho) {
-  return std::isfinite(rho) ? fmt_sig(rho, 3) : std::string("−∞, no finite index");
-}
-
 std::string osp_sentence(const RunOspVerdict& v) {
   if (!v.checked) return v.error.empty() ? "" : "Filter verdict not available: " + v.error + ".";
   const FilterParameters& p = v.parameters;
@@ -140,8 +135,8 @@ std::string osp_sentence(const RunOspVerdict& v) {
       v.type == FilterType::kType2
           ? fmt::format(", γ {} s, τ {}", fmt_sig(p.gamma, 3), fmt_sig(p.tau, 3))
           : std::string(),
-      v.gp_osp ? "OSP" : "**not OSP**", run_rho_text(v.gp_index),
-      v.kf_osp ? "OSP" : "**not OSP**", run_rho_text(v.kf_index));
+      v.gp_osp ? "OSP" : "**not OSP**", rho_star_text(v.gp_index, 3),
+      v.kf_osp ? "OSP" : "**not OSP**", rho_star_text(v.kf_index, 3));
   for (const auto& [lo, hi] : v.gp_negative_bands)
     s += fmt::format("; Re G_P(jω) < 0 for ω in ({}, {}) rad/s", fmt_sig(lo, 3),
                      std::isfinite(hi) ? fmt_sig(hi, 3) : "∞");

@@ -683,7 +683,7 @@ std::string tuning_stability_section(const TuningRunResult& run) {
     const double rho = v->output_index.value;
     rows.push_back({markdown_symbols(v->filter.name), v->stable ? "yes" : "no",
                     v->osp ? "**yes**" : "**no**",
-                    std::isinf(rho) && rho < 0 ? "none (−∞): not OSP" : fmt_sig(rho, 6),
+                    rho_star_text(rho, 6),
                     fmt_sig(v->input_index.value, 6), pipe_free(v->reason)});
   }
   return md + markdown_table({"filter", "stable", "OSP", "ρ*", "ν*", "reason"}, rows) + "\n";

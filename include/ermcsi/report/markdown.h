@@ -18,6 +18,13 @@ std::string markdown_table(const std::vector<std::string>& header,
 /// non-finite values print as "inf", "-inf" or "n/a".
 std::string fmt_sig(double value, int digits = 6);
 
+/// A filter's output passivity index ρ* = inf_ω Re[1/G(jω)] (dimensionless; OSP ⇔ stable and
+/// ρ* > 0, what the Proposition of section III-D needs of G_P and (1/(q+ε₀))G_F) as every report
+/// writes it: `digits` significant digits when finite, and "−∞, no finite index" when
+/// Re[1/G(jω)] → −∞, so that no ρ makes G OSP. One wording for a table cell ("**no** (−∞, no
+/// finite index)") and for prose ("ρ* = −∞, no finite index"); +∞ prints "∞", NaN "n/a".
+std::string rho_star_text(double rho, int digits = 6);
+
 /// A matrix as a fenced code block, one row per line, columns aligned, `digits` significant.
 std::string fmt_matrix(const Eigen::MatrixXd& m, int digits = 6);
 
