@@ -251,7 +251,7 @@ std::vector<ReportFile> design_report_files(const DesignResult& r, const std::st
     std::vector<std::vector<std::string>> jr;
     for (int i = 0; i < m; ++i)
       jr.push_back({std::to_string(i + 1), fmt_sig(r.model.wn[i], 9), fmt_sig(r.model.zeta[i], 9)});
-    md += "Per joint:\n\n" + markdown_table({"joint", "ω_n [rad/s]", "ζ"}, jr) + "\n";
+    md += "Per joint:\n\n" + markdown_table({"joint", "ω_n (rad/s)", "ζ"}, jr) + "\n";
   }
 
   md += "## Reference model (eq. 6)\n\nĀ (mn × mn):\n\n" + fmt_matrix(r.model.Abar, 9) +
@@ -338,8 +338,8 @@ std::vector<ReportFile> design_report_files(const DesignResult& r, const std::st
 
   Plot plot;
   plot.title = "Hermitian part of G(jω) = C_E (jωI − Ā)⁻¹ B_E";
-  plot.x_label = fmt::format("ω [rad/s]   (grey dotted: ω_c = {} rad/s)", fmt_sig(v.omega_scale, 4));
-  plot.y_label = "eigenvalue [1/s]";
+  plot.x_label = fmt::format("ω (rad/s)   (grey dotted: ω_c = {} rad/s)", fmt_sig(v.omega_scale, 4));
+  plot.y_label = "eigenvalue (1/s)";
   plot.log_x = plot.log_y = true;
   const bool flat = v.weighted_constant();
   PlotSeries raw{"λ_min(He G(jω))", v.sample_omega, v.sample_min_eig, "#1f77b4", false, false, false};

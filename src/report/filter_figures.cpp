@@ -171,14 +171,14 @@ std::string filter_nyquist_svg(const FilterVerdict& v) {
   f.panels.push_back(nyquist_linear(v, idx));
   if (g_hi > 0 && std::isfinite(g_lo) && g_hi / g_lo > 1e2)
     f.panels.push_back(nyquist_log(v, idx, g_lo, g_hi));
-  f.title = name(v) + ": Nyquist plot (dots: ω [rad/s] at each decade)";
+  f.title = name(v) + ": Nyquist plot (dots: ω in rad/s at each decade)";
   return render_svg(f);
 }
 
 std::string filter_inverse_real_svg(const FilterVerdict& v) {
   Plot p;
   p.title = fmt::format("Re G(jω)/|G(jω)|² = Re[1/G(jω)] of {}", name(v));
-  p.x_label = "ω [rad/s]";
+  p.x_label = "ω (rad/s)";
   p.y_label = "Re[1/G(jω)]";
   p.log_x = true;
   PlotSeries s{"Re[1/G(jω)] (grid)", {}, {}, "#1f77b4", false, false, false};
@@ -222,8 +222,8 @@ std::string filter_bode_svg(const std::vector<FilterVerdict>& verdicts, double b
   mag.title = "|G(jω)|";
   mag.y_label = "|G(jω)|";
   phase.title = "arg G(jω); shaded: Re G(jω) < 0 (|arg G| > 90°)";
-  phase.y_label = "arg G(jω) [deg]";
-  mag.x_label = phase.x_label = "ω [rad/s]";
+  phase.y_label = "arg G(jω) (deg)";
+  mag.x_label = phase.x_label = "ω (rad/s)";
   mag.log_x = mag.log_y = phase.log_x = true;
   double w_hi = 0;
   for (const auto& v : verdicts) w_hi = std::max(w_hi, v.grid.omega_max);

@@ -288,8 +288,8 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
     rows.push_back({display_name(v), tf_text(v.filter), v.stable ? "yes" : "no", v.osp ? "**yes**" : "**no**",
                     rho_text(v.output_index), omega(v.output_index.frequency), index_text(v.input_index),
                     omega(v.input_index.frequency), bands_text(v.negative_real_bands)});
-  s += markdown_table({"filter", "G(s)", "stable", "OSP", "ρ*", "ρ* at ω [rad/s]", "ν*", "ν* at ω [rad/s]",
-                       "Re G < 0 on ω ∈ [rad/s]"},
+  s += markdown_table({"filter", "G(s)", "stable", "OSP", "ρ*", "ρ* at ω (rad/s)", "ν*", "ν* at ω (rad/s)",
+                       "Re G < 0 on ω (rad/s)"},
                       rows);
   s += "\nReasons:\n\n";
   for (const auto& v : run.verdicts) s += fmt::format("- {}: {}.\n", display_name(v), v.reason);
@@ -339,7 +339,7 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
         b.push_back({display_name(v), fmt::format("[{}, {}]", omega(v.band->band.low), omega(v.band->band.high)),
                      v.band->osp ? "yes" : "no", index_text(v.band->output_index),
                      omega(v.band->output_index.frequency), index_text(v.band->input_index)});
-    s += markdown_table({"filter", "band [rad/s]", "OSP in band", "ρ*_band", "at ω [rad/s]", "ν*_band"}, b);
+    s += markdown_table({"filter", "band (rad/s)", "OSP in band", "ρ*_band", "at ω (rad/s)", "ν*_band"}, b);
     s += band_evidence_text(run);
   }
 
@@ -353,7 +353,7 @@ std::vector<ReportFile> render_filter_report(const FilterRun& run, const std::st
                  sig(v.grid.output_index.value), omega(v.grid.output_index.frequency), rho_text(v.output_index),
                  sig(v.grid.input_index.value), index_text(v.input_index),
                  v.grid.consistent ? "yes" : "**NO**"});
-  s += markdown_table({"filter", "points", "ω range [rad/s]", "grid min Re[1/G]", "at ω", "exact ρ*",
+  s += markdown_table({"filter", "points", "ω range (rad/s)", "grid min Re[1/G]", "at ω", "exact ρ*",
                        "grid min Re G", "exact ν*", "consistent"},
                       g);
 

@@ -25,7 +25,7 @@ std::string joint_plot(const RobotRun& run, const std::string& title, const std:
   if (tr.t.empty()) return {};
   Plot p;
   p.title = title;
-  p.x_label = "t [s]";
+  p.x_label = "t (s)";
   p.y_label = y_label;
   p.hlines = std::move(hlines);
   for (int j = 0; j < robot.dof(); ++j) {
@@ -68,9 +68,9 @@ std::string joint_table(const RobotModel& robot, const std::vector<RobotRun>& ru
                       fmt_sig(m.position_limit_time[J], 3)});
     }
   }
-  return markdown_table({"joint", "controller", "IAE [rad s]", "max |θ̄ − θ| [mrad]",
-                         "peak applied / limit [N m]", "peak commanded [N m]",
-                         "saturated fraction", "time outside position limits [s]"},
+  return markdown_table({"joint", "controller", "IAE (rad s)", "max |θ̄ − θ| (mrad)",
+                         "peak applied / limit (N m)", "peak commanded (N m)",
+                         "saturated fraction", "time outside position limits (s)"},
                         rows);
 }
 
@@ -85,9 +85,9 @@ std::string evidence_table(const std::vector<RobotRun>& runs) {
                     fmt::format("{}", s.solver.jacobian_evaluations),
                     fmt::format("{:.2f}", s.solver.wall_seconds)});
   }
-  return markdown_table({"controller", "outcome", "convergence error [rad] (vs 100x tighter)",
-                         "sensitivity [rad] (θ1(0) + 1e-10)", "steps", "RHS calls", "Jacobians",
-                         "wall [s]"},
+  return markdown_table({"controller", "outcome", "convergence error vs 100x tighter (rad)",
+                         "sensitivity to θ1(0) + 1e-10 (rad)", "steps", "RHS calls", "Jacobians",
+                         "wall (s)"},
                         rows);
 }
 
@@ -111,10 +111,10 @@ std::vector<ReportFile> robot_report_files(const RobotModel& robot, const std::s
   for (size_t i = 0; i < runs.size(); ++i) {
     const RobotRun& r = runs[i];
     const std::string id = fmt::format("run{}", i + 1);
-    add(id + "-angles", joint_plot(r, r.label + ": joint angles θ", "θ [rad]", joint_angle, robot),
+    add(id + "-angles", joint_plot(r, r.label + ": joint angles θ", "θ (rad)", joint_angle, robot),
         r.label + " joint angles");
     add(id + "-error",
-        joint_plot(r, r.label + ": tracking error θ̄ − θ", "θ̄ − θ [mrad]", tracking_error_mrad,
+        joint_plot(r, r.label + ": tracking error θ̄ − θ", "θ̄ − θ (mrad)", tracking_error_mrad,
                    robot, {0.0}),
         r.label + " tracking error");
     add(id + "-torque",
@@ -132,8 +132,8 @@ std::vector<ReportFile> robot_report_files(const RobotModel& robot, const std::s
       {"robot", fmt::format("{} ({} joints): {}", robot.name(), robot.dof(), robot.source())},
       {"model file", robot_file},
       {"payload at the tip", fmt::format("{} kg", fmt_sig(robot.payload()))},
-      {"effort limits [N m]", list(robot.effort_limits())},
-      {"joint damping [N m s/rad]", list(robot.damping())},
+      {"effort limits (N m)", list(robot.effort_limits())},
+      {"joint damping (N m s/rad)", list(robot.damping())},
       {"task", fmt::format("{}, {} s; every joint moves 0.5 rad by a rest-to-rest quintic and back",
                            scenario.name, fmt_sig(scenario.duration))},
       {"solver", fmt::format("CVODE BDF, rtol {}", fmt_sig(options.rtol))}};

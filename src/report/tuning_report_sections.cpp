@@ -175,7 +175,7 @@ std::string sums_sentence(const TunedController& tc) {
   std::string s;
   for (const auto& x : scenario_sums(tc.paper_outcomes, tc.tuned_outcomes)) {
     if (!s.empty()) s += "; ";
-    s += x.ok ? fmt::format("{} {} → {} rad·s ({}{})", x.scenario, fmt_sig(x.paper, 4),
+    s += x.ok ? fmt::format("{} {} → {} rad s ({}{})", x.scenario, fmt_sig(x.paper, 4),
                             fmt_sig(x.tuned, 4), percent(x.tuned, x.paper), mark(x.tuned, x.paper))
               : x.scenario + " failed";
   }
@@ -253,7 +253,7 @@ std::string gain_sentence(const TunedController& tc) {
     }
     if (all_worse)
       s += fmt::format("IAE θ{} is worse on every tuning variant (+{:.1f} % to +{:.1f} %); the cost "
-                       "accepts it because θ{}'s error is small in rad·s. ",
+                       "accepts it because θ{}'s error is small in rad s. ",
                        j + 1, lo, hi, j + 1);
   }
   return s;
@@ -280,7 +280,7 @@ std::string tuning_headline(const TuningRunResult& run) {
     md += "**No candidate met every requirement**; the table shows the start point.\n\n";
   md += parameter_table(tc);
   md += fmt::format(
-      "\nΣ IAE (the joints' model-following IAE added, in rad·s, averaged over each scenario's "
+      "\nΣ IAE (the joints' model-following IAE added, in rad s, averaged over each scenario's "
       "variants), {} → tuned: {}. J, the mean over scenarios of the per-variant ratios tuned/paper "
       "(lower is better): {} {} → **tuned {} ({})**. {}{}\n\n",
       start_name(tc), sums_sentence(tc), start_name(tc), cost_text(tc.paper_cost),
@@ -366,10 +366,10 @@ std::string tuning_per_joint_section(const TuningRunResult& run) {
     const VariantOutcome* p = pid ? &run.pid->tuned_outcomes[i] : nullptr;
     const bool pok = p && p->ok;
     for (std::size_t j = 0; j < b.metrics.iae.size(); ++j)
-      row(fmt::format("IAE θ{} [rad·s]", j + 1), a.metrics.iae[j], b.metrics.iae[j],
+      row(fmt::format("IAE θ{} (rad s)", j + 1), a.metrics.iae[j], b.metrics.iae[j],
           pok ? p->metrics.iae[j] : NAN);
-    row("Σ IAE [rad·s]", sum_iae(a.metrics), sum_iae(b.metrics), pok ? sum_iae(p->metrics) : NAN);
-    rows.push_back({where, "sink θ1 [rad]", fmt_sig(a.metrics.max_sink_theta1, 4),
+    row("Σ IAE (rad s)", sum_iae(a.metrics), sum_iae(b.metrics), pok ? sum_iae(p->metrics) : NAN);
+    rows.push_back({where, "sink θ1 (rad)", fmt_sig(a.metrics.max_sink_theta1, 4),
                     fmt_sig(b.metrics.max_sink_theta1, 4),
                     b.metrics.max_sink_theta1 > a.metrics.max_sink_theta1 + 1e-6 ? "**deeper**"
                                                                                  : "no deeper",
@@ -385,8 +385,8 @@ std::string tuning_validation_section(const TuningRunResult& run) {
       "## Held-out validation (full-length scenarios, unseen noise seeds and payloads)\n\n";
   std::vector<std::string> header = {"scenario", "variant"};
   for (const auto& l : run.validation_labels) {
-    header.push_back(l + " Σ IAE [rad·s]");
-    header.push_back(l + " sink θ1 [rad]");
+    header.push_back(l + " Σ IAE (rad s)");
+    header.push_back(l + " sink θ1 (rad)");
     header.push_back(l + " c");
   }
   std::vector<std::vector<std::string>> rows;
@@ -596,7 +596,7 @@ std::string stage_table(const TunedController& t) {
                     pipe_free(s.stop_reason) + extra, fmt_sig(s.wall_seconds, 3)});
   }
   std::string out = markdown_table({"stage", "algorithm", "calls/budget", "best before",
-                                    "best after", "improved", "stop", "wall [s]"},
+                                    "best after", "improved", "stop", "wall (s)"},
                                    rows);
   const auto& op = t.optimization;
   return out + fmt::format(
@@ -646,8 +646,8 @@ std::string tuning_steps_section(const TuningRunResult& run, const FigureSink& f
       const std::size_t I = static_cast<std::size_t>(i);
       Plot p;
       p.title = fmt::format("{}: joint {} (first {} s)", sr.scenario, i + 1, fmt_sig(t_show));
-      p.x_label = "t [s]";
-      p.y_label = fmt::format("θ{} [rad]", i + 1);
+      p.x_label = "t (s)";
+      p.y_label = fmt::format("θ{} (rad)", i + 1);
       p.x_min = 0.0;
       p.x_max = t_show;
       const StepTrace& first = sr.traces.front();

@@ -158,3 +158,20 @@ TEST_CASE("rho* = −∞ has one wording in the filter, simulation and tuning re
   CHECK(s.find("-inf") == std::string::npos);
   CHECK(s.find("none") == std::string::npos);
 }
+
+TEST_CASE("design and filter reports write units one way: '(rad/s)', never '[rad/s]'",
+          "[report][notation]") {
+  // A unit in brackets: '[' + one of the units the reports use + optional '/', ' ', '·' parts.
+  const std::regex bracketed(R"(\[(rad|s|1/s|N m|mrad|deg|N)([ /·](rad|s|m|N))*\])");
+  std::vector<ReportFile> files = render_filter_report(type2_run(0.01, {0.0, 50.0}), "r/f.md");
+  auto d = synthesize(DesignOptions::paper(2, 0.3, 1.0, 1.0));
+  REQUIRE(d.ok());
+  for (const ReportFile& f : design_report_files(*d, "x/design.md", "cmd")) files.push_back(f);
+  for (const ReportFile& f : files) {
+    INFO(f.path);
+    CHECK_FALSE(std::regex_search(f.content, bracketed));
+  }
+  CHECK(find_file(files, "f.md")->content.find("| ρ* at ω (rad/s) |") != std::string::npos);
+  CHECK(find_file(files, "figures/f-bode.svg")->content.find(">ω (rad/s)<") != std::string::npos);
+  CHECK(find_file(files, "design-spr.svg")->content.find(">eigenvalue (1/s)<") != std::string::npos);
+}
