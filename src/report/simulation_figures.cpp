@@ -119,35 +119,53 @@ std::string torques_figure(const SimulationResult& r, const std::vector<double>&
                        tr.t.empty() ? 0.0 : tr.t.back());
 }
 
+namespace {
+
+// What a gain figure's panels show: the gain's name and, per panel, the signal it multiplies
+// and the unit of its entries; `stride` columns per joint (2: [e_j, ė_j], 1: r_j).
+struct GainLabels {
+  std::string name;
+  std::vector<std::string> signal, unit;
+  int stride = 2;
+};
+
+GainLabels gain_labels(const SimulationResult& r, int which) {
+  if (r.controller == to_string(ControllerKind::kMrac)) {
+    // Eq. (3): u = −(K − δK) x + (K_r + δK_r) r with x = [θ1, θ̇1, …]; gains() records δK − K.
+    if (which == 0) return {"δK − K", {"θ", "θ̇"}, {"N m/rad", "N m s/rad"}, 2};
+    return {which == 1 ? "K_r + δK_r" : "integrator part of δK_r", {"r"}, {"N m/rad"}, 1};
+  }
+  // Er-MCSI: x_PE = [e1, ė1, e2, ė2] (K_P, eq. (18)) and x_FE = ∫x_PE (K_F, eq. (19)).
+  if (which == 0) return {"K_P", {"e", "ė"}, {"N m/rad", "N m s/rad"}, 2};
+  return {which == 1 ? "K_F" : "integrator part of K_F", {"∫e", "∫ė"}, {"N m/(rad s)", "N m/rad"}, 2};
+}
+
+}  // namespace
+
 std::string gains_figure(const SimulationResult& r, int which, const std::string& title) {
   const Trajectory& tr = r.trajectory;
   const std::vector<Eigen::VectorXd>& g = which == 0 ? tr.kp : which == 1 ? tr.kf : tr.kf_dynamic;
   const int rows = which == 0 ? tr.kp_rows : tr.kf_rows, cols = which == 0 ? tr.kp_cols : tr.kf_cols;
   if (g.empty() || rows == 0 || cols == 0) return "";
-  // Columns follow x_PE = [e1, ė1, e2, ė2] (K_P) and x_FE = ∫x_PE (K_F): split by unit.
-  const std::string name = which == 0 ? "K_P" : "K_F";
-  const char* signal[2][2] = {{"e", "ė"}, {"∫e", "∫ė"}};
-  const char* unit[2][2] = {{"N m/rad", "N m s/rad"}, {"N m/(rad s)", "N m/rad"}};
-  const int kind = which == 0 ? 0 : 1;
+  // One panel per unit: the columns of each joint alternate between the signal's panels.
+  const GainLabels l = gain_labels(r, which);
   Figure f;
-  f.title = title + (which == 0   ? ": adaptive gains K_P (entries)"
-                     : which == 1 ? ": adaptive gains K_F (entries)"
-                                  : ": integrator part of K_F (entries)");
+  f.title = title + (which == 2 ? ": " : ": adaptive gains ") + l.name + " (entries)";
   f.columns = 2;
-  for (int part = 0; part < 2; ++part) {
+  for (int part = 0; part < l.stride; ++part) {
     Plot p;
     p.width = 560;
     p.height = kPanelHeight;
-    p.title = fmt::format("entries on {}_j", signal[kind][part]);
+    p.title = fmt::format("entries on {}_j", l.signal[part]);
     p.x_label = "t (s)";
-    p.y_label = fmt::format("{} ({})", name, unit[kind][part]);
+    p.y_label = fmt::format("{} ({})", l.name, l.unit[part]);
     size_t colour = 0;
     const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
                              "#9467bd", "#8c564b", "#e377c2", "#17becf"};
     for (int i = 0; i < rows; ++i)
-      for (int j = part; j < cols; j += 2)
-        p.series.push_back({fmt::format("u{} ← {}{}", i + 1, signal[kind][part], j / 2 + 1), tr.t,
-                            column(g, i * cols + j), palette[colour++ % 8]});
+      for (int j = part; j < cols; j += l.stride)
+        p.series.push_back({fmt::format("u{} ← {}{}", i + 1, l.signal[part], j / l.stride + 1),
+                            tr.t, column(g, i * cols + j), palette[colour++ % 8]});
     p.hlines = {0.0};
     f.panels.push_back(std::move(p));
   }

@@ -25,7 +25,8 @@ std::string tracking_error_figure(const SimulationResult& r, const std::string& 
 std::string torques_figure(const SimulationResult& r, const std::vector<double>& limits,
                            const std::string& title);
 /// Entries of K_P (`which` = 0) or K_F (1), or of the integrator part of K_F (2), with units;
-/// empty when the run recorded no gains.
+/// for MRAC eq. (3)'s δK − K on x, K_r + δK_r on r and δK_r's integrator part. Empty when the
+/// run recorded no gains.
 std::string gains_figure(const SimulationResult& r, int which, const std::string& title);
 
 /// The 1 ms sample window [t0, t1] of joint `joint` with the most sign changes of u_cmd − u.

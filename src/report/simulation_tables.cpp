@@ -105,10 +105,17 @@ std::string gains_table(const std::vector<TableRun>& runs) {
                     recorded ? fmt_sig(gain_settle_time(*r.result, 2), 3) : "n/a"});
   }
   if (rows.empty()) return "";
-  return markdown_table({"run", "‖K_P(T)‖_F", "‖K_F(T)‖_F", "‖integrator part of K_F(T)‖_F",
-                         "‖K_F‖_F slope over the last third (per s)", "K_P settle time (s)",
-                         "K_F settle time (s)", "K_F integrator part settle time (s)"},
-                        rows);
+  std::string md = markdown_table(
+      {"run", "‖K_P(T)‖_F", "‖K_F(T)‖_F", "‖integrator part of K_F(T)‖_F",
+       "‖K_F‖_F slope over the last third (per s)", "K_P settle time (s)", "K_F settle time (s)",
+       "K_F integrator part settle time (s)"},
+      rows);
+  // MRAC's two gains share the columns but are eq. (3)'s, not Er-MCSI's K_P and K_F.
+  for (const TableRun& r : runs)
+    if (r.result->metrics.has_gains && r.result->controller == to_string(ControllerKind::kMrac))
+      return md + "\nFor MRAC the K_P columns hold eq. (3)'s K − δK (on x) and the K_F columns "
+                  "K_r + δK_r (on r, entries N m/rad); its integrator part is δK_r's.\n";
+  return md;
 }
 
 std::string numerics_table(const std::vector<TableRun>& runs) {

@@ -483,12 +483,19 @@ std::string SimulationResult::FullReport() const {
                    list(metrics.peak_commanded_torque), list(metrics.peak_applied_torque));
   s += fmt::format("  saturated fraction [{}]\n  control effort [{}] N^2 m^2 s\n",
                    list(metrics.saturated_fraction), list(metrics.control_effort));
-  if (metrics.has_gains)
+  if (metrics.has_gains) {
+    // MRAC's two gains are those of eq. (3), K - deltaK on x and K_r + deltaK_r on r (the
+    // integral part is deltaK_r's), not Er-MCSI's K_P and K_F of eq. (18).
+    const bool mrac = controller == to_string(ControllerKind::kMrac);
+    const char* kp = mrac ? "|K - deltaK|" : "|K_P|";
+    const char* kf = mrac ? "|K_r + deltaK_r|" : "|K_F|";
     s += fmt::format(
-        "  |K_P| final {:.6g} max {:.6g}; |K_F| final {:.6g} max {:.6g}; integrator part final "
-        "{:.6g}; |K_F| slope over last third {:.6g} /s\n",
-        metrics.kp_norm_final, metrics.kp_norm_max, metrics.kf_norm_final, metrics.kf_norm_max,
-        metrics.kf_integrator_norm_final, metrics.kf_norm_slope_last_third);
+        "  {} final {:.6g} max {:.6g}; {} final {:.6g} max {:.6g}; integrator part{} final "
+        "{:.6g}; {} slope over last third {:.6g} /s\n",
+        kp, metrics.kp_norm_final, metrics.kp_norm_max, kf, metrics.kf_norm_final,
+        metrics.kf_norm_max, mrac ? " of deltaK_r" : "", metrics.kf_integrator_norm_final, kf,
+        metrics.kf_norm_slope_last_third);
+  }
   s += fmt::format(
       "  solver: {} steps, {} RHS evaluations, {} Jacobians, {} linear-solver setups, {} error-test "
       "and {} nonlinear failures, {} restarts, {} saturation events, {:.3f} s wall\n",

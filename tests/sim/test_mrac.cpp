@@ -196,6 +196,13 @@ TEST_CASE("MRAC on the paper's arm runs Fig. 5's scenario to the end", "[sim][mr
   REQUIRE(r->completed());
   CHECK(r->controller == "mrac");
   CHECK(r->metrics.has_gains);
+  // The text summary names eq. (3)'s gains, K − δK on x and K_r + δK_r on r, not K_P, K_F.
+  const std::string text = r->FullReport();
+  CHECK(text.find("|K - deltaK| final") != std::string::npos);
+  CHECK(text.find("|K_r + deltaK_r| final") != std::string::npos);
+  CHECK(text.find("integrator part of deltaK_r final") != std::string::npos);
+  CHECK(text.find("K_P") == std::string::npos);
+  CHECK(text.find("K_F") == std::string::npos);
   for (int i = 0; i < 2; ++i) {
     CHECK(std::isfinite(r->metrics.iae[static_cast<size_t>(i)]));
     CHECK(r->metrics.max_abs_error[static_cast<size_t>(i)] < 1.0);
