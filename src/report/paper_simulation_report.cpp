@@ -338,7 +338,7 @@ std::string runs_text(const PaperReproduction& paper, const FigureSink& figure) 
                    "its first 4 s; joint 1 is blue, joint 2 red; r is dashed, θ̄ dotted, θ "
                    "solid.\n\n";
   for (const PaperRun& r : paper.runs) md += run_text(r, figure);
-  md += "### Fig. 9 — ε = ε₀ = 0 against 0.1 on one axis\n\n";
+  md += "### Fig. 9 — ε = ε₀ = 0 against 0.1 on one log scale\n\n";
   for (const char* type : {"type1", "type2"}) {
     const PaperRun* z = paper.find(fmt::format("fig9-{}-eps0", type));
     const PaperRun* e = paper.find(fmt::format("fig9-{}-eps01", type));

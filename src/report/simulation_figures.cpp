@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 #include "ermcsi/report/svg_plot.h"
 
@@ -236,38 +237,54 @@ std::string windup_overlay_figure(const SimulationResult& z, const SimulationRes
     return y;
   };
   const Trajectory &tz = z.trajectory, &te = e.trajectory;
-  Figure f;
-  f.title = title + ": ε = ε₀ = 0 (red) against 0.1 (blue), log scale";
-  f.columns = 2;
-  for (int part = 0; part < 2; ++part) {
-    Plot p;
-    p.width = 560;
-    p.height = 380;
-    p.log_y = true;
-    p.legend = LegendPlacement::kBelow;
-    p.x_label = "t (s)";
-    p.title = part == 0 ? "‖K_F‖_F (whole gain)" : "‖integrator part of K_F‖_F";
-    p.y_label = "‖K_F‖_F (entries N m/(rad s) and N m/rad)";
-    const auto& gz = part == 0 ? tz.kf : tz.kf_dynamic;
-    const auto& ge = part == 0 ? te.kf : te.kf_dynamic;
-    PlotSeries a{"ε = ε₀ = 0", tz.t, norms(gz), "#d62728"};
-    PlotSeries b{"ε = ε₀ = 0.1", te.t, norms(ge), "#1f77b4"};
-    a.width = b.width = 1.0;
-    // The axis starts where the gains have built up (after 1 s): the zero initial gains would
-    // otherwise stretch it over many empty decades.
+  // The whole gain chatters over two decades within each period, so one run's band would hide
+  // the other's: each gets its own panel on the same log axis. The integrator part is smooth,
+  // so its two runs share one panel (solid ε = 0.1, dashed ε = 0).
+  PlotSeries wz{"", tz.t, norms(tz.kf), "#d62728"}, we{"", te.t, norms(te.kf), "#1f77b4"};
+  PlotSeries iz{"ε = ε₀ = 0 (dashed)", tz.t, norms(tz.kf_dynamic), "#d62728", true};
+  PlotSeries ie{"ε = ε₀ = 0.1 (solid)", te.t, norms(te.kf_dynamic), "#1f77b4"};
+  wz.width = we.width = ie.width = 1.0;
+  iz.width = 1.4;
+  // The axis starts where the gains have built up (after 1 s): the zero initial gains would
+  // otherwise stretch it over many empty decades.
+  const auto range = [](std::initializer_list<const PlotSeries*> series, Plot* p) {
     double lo = INFINITY, hi = 0.0;
-    for (const PlotSeries* s : {&a, &b})
+    for (const PlotSeries* s : series)
       for (size_t k = 0; k < s->x.size(); ++k) {
         hi = std::max(hi, s->y[k]);
         if (s->x[k] >= 1.0 && s->y[k] > 0.0) lo = std::min(lo, s->y[k]);
       }
     if (std::isfinite(lo) && hi > lo) {
-      p.y_min = lo / 2.0;
-      p.y_max = hi * 1.5;
+      p->y_min = lo / 2.0;
+      p->y_max = hi * 1.5;
     }
-    p.series = {b, a};
-    f.panels.push_back(std::move(p));
-  }
+  };
+  Figure f;
+  f.title = title + ": ε = ε₀ = 0 (red) against 0.1 (blue), log scale; K_F entries in "
+                    "N m/(rad s) on ∫e, N m/rad on ∫ė";
+  f.columns = 3;
+  const auto panel = [&](const std::string& name, const std::string& y_label) {
+    Plot p;
+    p.width = 460;
+    p.height = 380;
+    p.log_y = true;
+    p.legend = LegendPlacement::kBelow;
+    p.x_label = "t (s)";
+    p.title = name;
+    p.y_label = y_label;
+    return p;
+  };
+  Plot pz = panel("‖K_F‖_F (whole gain), ε = ε₀ = 0", "‖K_F‖_F");
+  Plot pe = panel("‖K_F‖_F (whole gain), ε = ε₀ = 0.1", "‖K_F‖_F");
+  pz.series = {wz};
+  pe.series = {we};
+  range({&wz, &we}, &pz);
+  pe.y_min = pz.y_min;
+  pe.y_max = pz.y_max;
+  Plot pi = panel("integrator part of K_F, both runs", "‖integrator part of K_F‖_F");
+  pi.series = {ie, iz};
+  range({&iz, &ie}, &pi);
+  f.panels = {pz, pe, pi};
   return render_svg(f);
 }
 

@@ -40,7 +40,8 @@ SwitchingWindow busiest_switching_window(const SimulationResult& r, int joint, d
 std::string actuator_figure(const SimulationResult& r, int joint, double limit,
                             const SwitchingWindow& window, const std::string& title);
 
-/// ‖K_F‖_F and its integrator part over time for ε = ε0 = 0 and 0.1 on one log axis (Fig. 9).
+/// Fig. 9: ‖K_F‖_F of ε = ε0 = 0 and of 0.1 in two panels on the same log axis (the chattering
+/// whole gains would hide each other overlaid), beside their integrator parts overlaid.
 std::string windup_overlay_figure(const SimulationResult& eps0, const SimulationResult& eps01,
                                   const std::string& title);
 

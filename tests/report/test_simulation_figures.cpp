@@ -39,6 +39,25 @@ SimulationResult gains_run(const std::string& controller, double scale, int kf_c
 
 }  // namespace
 
+TEST_CASE("Fig. 9 figure: whole gains in two panels on one axis, integrator parts overlaid",
+          "[report][simulation][figure]") {
+  const std::string svg =
+      windup_overlay_figure(gains_run("type1", 1e6), gains_run("type1", 1e5), "Fig. 9 type 1");
+  CHECK(svg.find(">‖K_F‖_F (whole gain), ε = ε₀ = 0<") != std::string::npos);
+  CHECK(svg.find(">‖K_F‖_F (whole gain), ε = ε₀ = 0.1<") != std::string::npos);
+  CHECK(svg.find(">integrator part of K_F, both runs<") != std::string::npos);
+  // The integrator panel's axis names the integrator part, not ‖K_F‖_F.
+  CHECK(svg.find(">‖integrator part of K_F‖_F<") != std::string::npos);
+  CHECK(count(svg, ">‖K_F‖_F<") == 2);
+  // ε = 0 is dashed in the overlay (legend swatch and line), so the other run never hides it.
+  CHECK(svg.find(">ε = ε₀ = 0 (dashed)<") != std::string::npos);
+  CHECK(svg.find("stroke=\"#d62728\" stroke-width=\"1.40\" stroke-dasharray=\"6,4\"") !=
+        std::string::npos);
+  // Both whole-gain panels share one y range: the same decade labels appear in each (10⁵ for
+  // the 1e5 run's low values also on the 1e6 run's panel).
+  CHECK(count(svg, ">10⁵<") >= 2);
+}
+
 TEST_CASE("gain figures: MRAC's name eq. (3)'s δK − K on θ, θ̇ and K_r + δK_r on r",
           "[report][simulation][figure][mrac]") {
   const SimulationResult mrac = gains_run("mrac", 100.0, 2);
