@@ -161,7 +161,7 @@ std::vector<TableRun> table_runs(const PaperReproduction& paper) {
   std::vector<TableRun> runs;
   for (const PaperRun& r : paper.runs)
     if (usable(r))
-      runs.push_back({run_name(r), &r.result, r.scenario.torque_limits});
+      runs.push_back({run_name(r), &r.result, r.scenario.torque_limits, r.scenario.settling_time});
   return runs;
 }
 
@@ -238,6 +238,9 @@ std::string metrics_text(const PaperReproduction& paper) {
   const std::vector<TableRun> runs = table_runs(paper);
   std::string md = "## Metrics of every run\n\nModel-following error integrals over the run "
                    "(e = θ̄ − θ):\n\n" + tracking_table(runs);
+  md += "\nThe same arm against the reference input r (e = r − θ), independent of the reference "
+        "model's t_s; the Fig. 7 verdicts compare these IAEs from t_s = 0.3 s (Fig. 6) to "
+        "0.35 s (Fig. 7):\n\n" + reference_iae_table(runs);
   md += "\nPeak errors, θ1's sink and effort:\n\n" + error_effort_table(runs);
   md += fmt::format(
       "\nAdaptive gains (‖·‖_F mixes units: K_P entries are N m/rad on e and N m s/rad on ė, "

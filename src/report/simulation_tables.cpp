@@ -48,6 +48,21 @@ std::string tracking_table(const std::vector<TableRun>& runs) {
   return markdown_table(header, rows);
 }
 
+std::string reference_iae_table(const std::vector<TableRun>& runs) {
+  const size_t m = joints(runs);
+  std::vector<std::string> header{"run", "t_s of θ̄ (s)"};
+  per_joint(&header, "IAE of r − θ", "rad s", m);
+  std::vector<std::vector<std::string>> rows;
+  for (const TableRun& r : runs) {
+    std::vector<std::string> row{r.name, r.settling_time > 0 ? fmt_sig(r.settling_time, 3) : "–"};
+    std::vector<double> iae;
+    for (size_t j = 0; j < m; ++j) iae.push_back(iae_against_reference(*r.result, static_cast<int>(j)));
+    cells(&row, iae, m);
+    rows.push_back(std::move(row));
+  }
+  return markdown_table(header, rows);
+}
+
 std::string error_effort_table(const std::vector<TableRun>& runs) {
   const size_t m = joints(runs);
   std::vector<std::string> header{"run"};

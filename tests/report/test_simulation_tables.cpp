@@ -26,6 +26,17 @@ SimulationResult constant_offset_run(const std::string& controller) {
 
 }  // namespace
 
+TEST_CASE("reference IAE table: IAE of r − θ per joint beside the model's t_s",
+          "[report][simulation]") {
+  const SimulationResult a = constant_offset_run("type1");
+  const std::string md = reference_iae_table({{"fig7-type1", &a, {20.0, 7.3}, 0.35},
+                                              {"no-model", &a, {20.0, 7.3}}});
+  CHECK(md.find("| run | t_s of θ̄ (s) | IAE of r − θ joint 1 (rad s) | IAE of r − θ joint 2 "
+                "(rad s) |") != std::string::npos);
+  CHECK(md.find("| fig7-type1 | 0.35 | 1 | 0.5 |") != std::string::npos);
+  CHECK(md.find("| no-model | – | 1 | 0.5 |") != std::string::npos);
+}
+
 TEST_CASE("gains table: MRAC's columns are said to hold eq. (3)'s K − δK and K_r + δK_r",
           "[report][simulation][mrac]") {
   SimulationResult er = constant_offset_run("type1"), mrac = constant_offset_run("mrac");
