@@ -537,6 +537,7 @@ namespace {
 Plot cost_plot(const TunedController& tc, const std::string& title) {
   Plot p;
   p.title = title;
+  p.width = 820;  // the legend names every stage; the data keep their width
   p.x_label = "objective call";
   p.y_label = "cost J (paper parameters = 1 for type 1)";
   p.log_y = true;
@@ -552,7 +553,6 @@ Plot cost_plot(const TunedController& tc, const std::string& title) {
       best.y.push_back(t.best);
     }
   }
-  p.series = {all, best};
   // A log axis only when the costs span a decade; headroom so no point sits on the frame.
   double lo = INFINITY, hi = -INFINITY;
   for (double v : all.y) {
@@ -564,6 +564,33 @@ Plot cost_plot(const TunedController& tc, const std::string& title) {
     const double pad = p.log_y ? 0.0 : 0.08 * (hi - lo);
     p.y_min = p.log_y ? lo / 1.2 : lo - pad;
     p.y_max = p.log_y ? hi * 1.2 : hi + pad;
+  } else if (std::isfinite(lo)) {
+    p.y_min = lo * 0.9;
+    p.y_max = lo * 1.1;
+  } else {  // no finite cost at all: the row of failed calls alone
+    p.y_min = 0.9;
+    p.y_max = 1.1;
+  }
+  // Calls without a finite cost (rejected by the stability check, diverged, too slow or
+  // infeasible; the start point too, when it fails) have no place on the cost axis: they get a
+  // row of their own above the data, so the axis starts at call 0 and every call is shown.
+  PlotSeries failed{"no finite cost (above the line)", {}, {}, "#7f7f7f", false, false, true};
+  for (const auto& t : tc.optimization.trace)
+    if (!std::isfinite(t.cost)) failed.x.push_back(static_cast<double>(t.index));
+  if (!failed.x.empty() && p.y_min && p.y_max) {
+    const double top = *p.y_max;
+    const double row = p.log_y ? top * std::pow(*p.y_max / *p.y_min, 0.08)
+                               : top + 0.08 * (*p.y_max - *p.y_min);
+    p.y_max = p.log_y ? row * std::pow(*p.y_max / *p.y_min, 0.06)
+                      : row + 0.06 * (*p.y_max - *p.y_min);
+    failed.y.assign(failed.x.size(), row);
+    p.hlines.push_back(top);
+  }
+  p.series = {all, best};
+  if (!failed.y.empty()) p.series.push_back(failed);
+  if (!tc.optimization.trace.empty()) {
+    p.x_min = -0.5;
+    p.x_max = static_cast<double>(tc.optimization.trace.back().index) + 0.5;
   }
   // Each stage's calls shaded and named in the legend (outside the data).
   long at = 0;
