@@ -662,6 +662,48 @@ std::string tuning_optimizer_section(const TuningRunResult& run, const FigureSin
   return md;
 }
 
+namespace {
+
+// min and max of y over the samples with t <= t_end (NaN-free; {inf, -inf} when none).
+std::pair<double, double> range_until(const std::vector<double>& t, const std::vector<double>& y,
+                                      double t_end) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t k = 0; k < t.size() && k < y.size() && t[k] <= t_end; ++k)
+    if (std::isfinite(y[k])) {
+      lo = std::min(lo, y[k]);
+      hi = std::max(hi, y[k]);
+    }
+  return {lo, hi};
+}
+
+// The y range of a step plot follows r, θ̄ and the tuned runs; the start point (traces[0], the
+// paper's parameters or the hand-picked PID) is drawn but clipped, with its extent in its legend
+// entry, when it leaves that range by more than half of it (a diverging start would otherwise
+// flatten the runs the plot is about).
+void fit_to_tuned(const StepResponse& sr, std::size_t joint, double t_show, Plot* p) {
+  double lo = INFINITY, hi = -INFINITY;
+  const auto widen = [&](const std::vector<double>& t, const std::vector<double>& y) {
+    const auto [a, b] = range_until(t, y, t_show);
+    lo = std::min(lo, a);
+    hi = std::max(hi, b);
+  };
+  const StepTrace& first = sr.traces.front();
+  widen(first.t, first.r[joint]);
+  widen(first.t, first.theta_bar[joint]);
+  for (std::size_t c = 1; c < sr.traces.size(); ++c)
+    if (!sr.traces[c].theta.empty()) widen(sr.traces[c].t, sr.traces[c].theta[joint]);
+  if (first.theta.empty() || !(hi > lo)) return;
+  const auto [s_lo, s_hi] = range_until(first.t, first.theta[joint], t_show);
+  const double span = hi - lo;
+  if (s_lo >= lo - 0.5 * span && s_hi <= hi + 0.5 * span) return;
+  p->y_min = lo - 0.1 * span;
+  p->y_max = hi + 0.1 * span;
+  // The start trace is the first θ series, after r and θ̄ (pushed as it is not empty).
+  p->series[2].label += fmt::format(", clipped ({}…{} rad)", fmt_sig(s_lo, 3), fmt_sig(s_hi, 3));
+}
+
+}  // namespace
+
 std::string tuning_steps_section(const TuningRunResult& run, const FigureSink& figure) {
   if (run.steps.empty()) return "";
   std::string md = "## Step responses of the tuned controller\n\n";
@@ -687,6 +729,7 @@ std::string tuning_steps_section(const TuningRunResult& run, const FigureSink& f
                             colors[c % 3], false, false, false});
       }
       p.hlines = {0.0};
+      fit_to_tuned(sr, I, t_show, &p);
       md += "![" + p.title + "](" +
             figure(fmt::format("step-{}-joint{}", sr.scenario, i + 1), p) + ")\n\n";
     }

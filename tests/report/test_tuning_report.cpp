@@ -74,3 +74,45 @@ TEST_CASE("tuning cost plot: from call 0, failed calls above the data, log axis 
   CHECK(log.series[2].y.front() > 300.0);
 }
 
+TEST_CASE("tuning step plots follow the tuned runs and clip a diverging start with a note",
+          "[report][tuning][figure]") {
+  const auto step_run = [](double start_peak) {
+    TuningRunResult run;
+    StepResponse sr;
+    sr.scenario = "paper-strict";
+    for (const char* label : {"paper pid", "tuned pid"}) {
+      StepTrace tr;
+      tr.label = label;
+      tr.theta.resize(1);
+      tr.theta_bar.resize(1);
+      tr.r.resize(1);
+      for (int k = 0; k <= 60; ++k) {
+        const double t = 0.1 * k, r = t >= 1.0 ? 1.0 : 0.0;
+        tr.t.push_back(t);
+        tr.r[0].push_back(r);
+        tr.theta_bar[0].push_back(r * (1 - std::exp(-(t - 1))));
+        // The tuned run follows r with a 10 % overshoot; the start peaks at start_peak.
+        tr.theta[0].push_back(label[0] == 't' ? 1.1 * tr.theta_bar[0].back()
+                                              : start_peak * tr.theta_bar[0].back());
+      }
+      sr.traces.push_back(tr);
+    }
+    run.steps = {sr};
+    return run;
+  };
+  tuning_steps_section(step_run(28.0), capture());
+  REQUIRE(captured.count("step-paper-strict-joint1") == 1);
+  const Plot& clipped = captured["step-paper-strict-joint1"];
+  REQUIRE(clipped.y_max);
+  // r, θ̄ and the tuned run span [0, 1.1 (1 − e⁻⁵)] over the 6 s shown: the axis adds 10 %.
+  const double hi = 1.1 * (1 - std::exp(-5.0));
+  CHECK(*clipped.y_max == Approx(1.1 * hi).epsilon(1e-12));
+  CHECK(*clipped.y_min == Approx(-0.1 * hi).epsilon(1e-12));
+  CHECK(clipped.series[2].label.find("paper pid, clipped (0…") == 0);
+  CHECK(clipped.series[2].label.find("rad)") != std::string::npos);
+  // A start within half the range of the others is drawn whole, axis from the data.
+  tuning_steps_section(step_run(1.3), capture());
+  const Plot& whole = captured["step-paper-strict-joint1"];
+  CHECK_FALSE(whole.y_max);
+  CHECK(whole.series[2].label == "paper pid");
+}
