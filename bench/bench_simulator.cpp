@@ -4,9 +4,16 @@
 // step, and on the paper-normal type-2 rows x_lsoda = lsoda_s / best_s, the speed-up over SciPy's
 // LSODA (rtol 1e-10) solving the same run: lsoda_s is $ERMCSI_LSODA_SECONDS, which
 // `/usr/bin/python3 bench/scipy_reference.py` measures in the same window and prints with this
-// command, or else the 6.1 s of an earlier one-off measurement. csv_output:
-// the time to format that run's 1 ms trajectory as `simulate --csv` does and write it to a file,
-// also as a fraction of the solve (csv_fraction; the target is <= 0.10).
+// command, or else the 6.1 s of an earlier one-off measurement. csv_output: that run's 1 ms CSV
+// as `simulate --csv` writes it (write_simulation_csv: format, write, fsync, rename), best of the
+// iterations: best_s wall, cpu_s process CPU (user + system: page faults count), csv_fraction =
+// best_s / the type-2 Schur solve's best_s in the same process (the target is <= 0.10; run with
+// type2_normal_schur in the filter), and format_s / format_cpu_s for simulation_csv alone (the
+// text in memory). csv_output_fmt: every value through fmt's compiled "{}" into one string, then
+// write_file_atomic (the straightforward path the CSV equals byte for byte; identical = 1 says it
+// does), for a before/after at the same load. mat_output: the same run as `simulate --mat` writes
+// it (simulation_mat_variables, then write_mat_file: MAT v5, uncompressed), best_s, cpu_s and
+// mat_fraction likewise.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -14,11 +21,18 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <iterator>
 #include <optional>
 #include <string>
 
+#include <fmt/compile.h>
+#include <fmt/format.h>
+
 #include "ermcsi/core/file_io.h"
+#include "ermcsi/core/mat_file.h"
+#include "ermcsi/report/mat_export.h"
 #include "ermcsi/report/simulation_report.h"
 #include "ermcsi/sim/simulator.h"
 
@@ -123,8 +137,31 @@ void run_events(benchmark::State& state, bool events) {
   state.counters["error_rad"] = e;
 }
 
+// The CSV with every value through fmt's compiled "{}": what simulation_csv must equal.
+std::string fmt_csv(const SimulationResult& r) {
+  const Trajectory& tr = r.trajectory;
+  std::string s;
+  for (const TrajectoryColumn& c : simulation_columns(r))
+    fmt::format_to(std::back_inserter(s), "{}{} [{}]", s.empty() ? "" : ",", c.name, c.unit);
+  s += '\n';
+  auto out = std::back_inserter(s);
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    fmt::format_to(out, FMT_COMPILE("{}"), tr.t[k]);
+    for (const auto* v : {&tr.r, &tr.theta_bar, &tr.theta, &tr.dtheta, &tr.u_cmd, &tr.u, &tr.kf})
+      for (const double x : (*v)[k]) fmt::format_to(out, FMT_COMPILE(",{}"), x);
+    s += '\n';
+  }
+  return s;
+}
+
+double cpu_seconds() {  // of the whole process (every thread)
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // Formatting and writing the CSV of the same run (20,001 rows x 21 columns).
-void csv_output(benchmark::State& state) {
+void csv_output(benchmark::State& state, bool with_fmt) {
   auto r = simulate_paper(*builtin_scenario("paper-normal"),
                           ControllerSpec::paper(ControllerKind::kType2), SimulatorOptions{});
   if (!r.ok()) {
@@ -133,23 +170,67 @@ void csv_output(benchmark::State& state) {
   }
   const std::string path =
       (std::filesystem::temp_directory_path() / "ermcsi-bench-simulator.csv").string();
-  double best = 1e300;
-  std::size_t bytes = 0;
+  using clock = std::chrono::steady_clock;
+  const auto since = [](clock::time_point t0) {
+    return std::chrono::duration<double>(clock::now() - t0).count();
+  };
+  double best = 1e300, best_cpu = 1e300, best_format = 1e300, best_format_cpu = 1e300;
+  for (auto _ : state) {
+    auto t0 = clock::now();
+    double c0 = cpu_seconds();
+    const Status s = with_fmt ? write_file_atomic(path, fmt_csv(*r)) : write_simulation_csv(path, *r);
+    if (!s.ok()) {
+      state.SkipWithError(s.message().c_str());
+      return;
+    }
+    best = std::min(best, since(t0));
+    best_cpu = std::min(best_cpu, cpu_seconds() - c0);
+    t0 = clock::now();
+    c0 = cpu_seconds();
+    const std::size_t bytes = (with_fmt ? fmt_csv(*r) : simulation_csv(*r)).size();
+    best_format = std::min(best_format, since(t0));
+    best_format_cpu = std::min(best_format_cpu, cpu_seconds() - c0);
+    state.counters["bytes"] = static_cast<double>(bytes);
+  }
+  const std::string written = *read_text_file(path);
+  std::remove(path.c_str());
+  state.counters["best_s"] = best;
+  state.counters["cpu_s"] = best_cpu;
+  state.counters["format_s"] = best_format;
+  state.counters["format_cpu_s"] = best_format_cpu;
+  state.counters["rows"] = static_cast<double>(r->trajectory.t.size());
+  state.counters["identical"] = written == fmt_csv(*r) && simulation_csv(*r) == written ? 1.0 : 0.0;
+  if (g_type2_best > 0.0) state.counters["csv_fraction"] = best / g_type2_best;
+}
+
+// The MAT-file of the same run, as `simulate --mat` writes it.
+void mat_output(benchmark::State& state) {
+  auto r = simulate_paper(*builtin_scenario("paper-normal"),
+                          ControllerSpec::paper(ControllerKind::kType2), SimulatorOptions{});
+  if (!r.ok()) {
+    state.SkipWithError(r.message().c_str());
+    return;
+  }
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "ermcsi-bench-simulator.mat").string();
+  double best = 1e300, best_cpu = 1e300;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::string csv = simulation_csv(*r);
-    if (!write_file_atomic(path, csv).ok()) {
-      state.SkipWithError("could not write the CSV");
+    const double c0 = cpu_seconds();
+    auto vars = simulation_mat_variables(*r);
+    const Status s = vars ? write_mat_file(path, *vars) : vars.status();
+    if (!s.ok()) {
+      state.SkipWithError(s.message().c_str());
       return;
     }
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    bytes = csv.size();
+    best_cpu = std::min(best_cpu, cpu_seconds() - c0);
   }
+  state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(path));
   std::remove(path.c_str());
   state.counters["best_s"] = best;
-  state.counters["rows"] = static_cast<double>(r->trajectory.t.size());
-  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
-  if (g_type2_best > 0.0) state.counters["csv_fraction"] = best / g_type2_best;
+  state.counters["cpu_s"] = best_cpu;
+  if (g_type2_best > 0.0) state.counters["mat_fraction"] = best / g_type2_best;
 }
 
 }  // namespace
@@ -174,7 +255,11 @@ BENCHMARK_CAPTURE(run, type2_noise_schur, LinearSolverKind::kSchur, ControllerKi
                   "paper-noise")
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 
-BENCHMARK(csv_output)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(csv_output, , false)->Name("csv_output")->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(csv_output, fmt, true)->Name("csv_output_fmt")->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK(mat_output)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 int main(int argc, char** argv) {
   const std::optional<double> lsoda = lsoda_seconds_from_environment();

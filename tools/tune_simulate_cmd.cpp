@@ -322,7 +322,7 @@ int run_simulate(const SimFlags& f, const CLI::App& sub, const std::string& comm
     return cli::report_error(kTool, r->outcome().error());
   }
   if (!f.csv.empty())
-    if (const Status s = write_file_atomic(f.csv, simulation_csv(*r, *stride)); !s.ok())
+    if (const Status s = write_simulation_csv(f.csv, *r, *stride); !s.ok())
       return cli::report_error(kTool, s.error());
   if (!f.mat.empty()) {
     auto vars = simulation_mat_variables(*r);

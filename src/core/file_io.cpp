@@ -67,7 +67,17 @@ Status check_writable(const std::string& path) {
   return Status::Ok();
 }
 
-Status write_file_atomic(const std::string& path, const std::string& content) {
+AtomicFileWriter::~AtomicFileWriter() { Abort(); }
+
+void AtomicFileWriter::Abort() {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  ::unlink(tmp_.c_str());
+  fd_ = -1;
+}
+
+Status AtomicFileWriter::Open(const std::string& path) {
+  Abort();
   ERMCSI_RETURN_IF_ERROR(check_writable(path));
   const fs::path p(path);
   std::error_code ec;
@@ -80,31 +90,52 @@ Status write_file_atomic(const std::string& path, const std::string& content) {
   name.push_back('\0');
   const int fd = ::mkstemp(name.data());
   if (fd < 0) return io_error(fmt::format("{}: cannot create temporary file ({})", path, std::strerror(errno)));
-  const std::string tmp(name.data());
+  path_ = path;
+  tmp_ = name.data();
+  fd_ = fd;
+  return Status::Ok();
+}
+
+Status AtomicFileWriter::Append(std::string_view bytes) {
+  if (fd_ < 0) return io_error(fmt::format("{}: not open for writing", path_));
   size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + written, bytes.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
       const std::string reason = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return io_error(fmt::format("{}: write failed ({})", path, reason));
+      Abort();
+      return io_error(fmt::format("{}: write failed ({})", path_, reason));
     }
     written += static_cast<size_t>(n);
   }
+  return Status::Ok();
+}
+
+Status AtomicFileWriter::Commit() {
+  if (fd_ < 0) return io_error(fmt::format("{}: not open for writing", path_));
   // mkstemp creates 0600; reports are meant to be read by others like any file we write.
-  ::fchmod(fd, 0644);
+  ::fchmod(fd_, 0644);
+  const int fd = fd_;
+  fd_ = -1;  // closed below whatever happens
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    ::unlink(tmp.c_str());
-    return io_error(fmt::format("{}: flush failed ({})", path, std::strerror(errno)));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    return io_error(fmt::format("{}: rename failed ({})", path, reason));
+    ::unlink(tmp_.c_str());
+    return io_error(fmt::format("{}: flush failed ({})", path_, reason));
+  }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp_.c_str());
+    return io_error(fmt::format("{}: rename failed ({})", path_, reason));
   }
   return Status::Ok();
+}
+
+Status write_file_atomic(const std::string& path, const std::string& content) {
+  AtomicFileWriter f;
+  ERMCSI_RETURN_IF_ERROR(f.Open(path));
+  ERMCSI_RETURN_IF_ERROR(f.Append(content));
+  return f.Commit();
 }
 
 }  // namespace ermcsi

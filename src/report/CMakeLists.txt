@@ -17,6 +17,7 @@ ermcsi_stage(report
     tuning_report_sections.cpp
     simulation_report.cpp
     trajectory_csv.cpp
+    shortest_double.cpp
     simulation_figures.cpp
     simulation_tables.cpp
     paper_simulation_report.cpp

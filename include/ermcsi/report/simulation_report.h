@@ -43,6 +43,11 @@ inline std::vector<TrajectoryColumn> simulation_columns(const SimulationResult& 
 /// so every value round-trips exactly. Empty trajectory → header only. (src/report/trajectory_csv.cpp)
 std::string simulation_csv(const SimulationResult& result, int stride = 1);
 
+/// simulation_csv(result, stride) written atomically to `path` (as write_file_atomic: complete or
+/// untouched), streamed through a small reused buffer instead of the whole text in memory: what
+/// `simulate --csv` uses. Same bytes as simulation_csv. (src/report/trajectory_csv.cpp)
+Status write_simulation_csv(const std::string& path, const SimulationResult& result, int stride = 1);
+
 /// The "step_response" object of `simulate --json`: {"signal", "units", "rise_limits",
 /// "settling_band", "joints": [{"joint", "summary": {steps, risen, settled, max_rise_time,
 /// max_settling_time, max_overshoot_percent, max_undershoot_percent,
