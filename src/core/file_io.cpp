@@ -109,6 +109,13 @@ Status AtomicFileWriter::Append(std::string_view bytes) {
     }
     written += static_cast<size_t>(n);
   }
+#ifdef __linux__
+  // Start the disk write-back of these bytes now (asynchronously: a hint, errors ignored), so
+  // that a large streamed file's fsync in Commit() does not wait for all of it at the end.
+  const off_t end = ::lseek(fd_, 0, SEEK_CUR);
+  const auto size = static_cast<off_t>(bytes.size());
+  if (end >= size) ::sync_file_range(fd_, end - size, size, SYNC_FILE_RANGE_WRITE);
+#endif
   return Status::Ok();
 }
 

@@ -98,10 +98,11 @@ Status write_variables(const std::string& path, mat_t* mat,
     const auto* m = std::get_if<Eigen::MatrixXd>(&v.value);
     MatVar var = m ? make_matrix(v.name, *m)
                    : make_strings(v.name, std::get<std::vector<std::string>>(v.value));
-    // String lists uncompressed: libmatio 1.5.23 writes a zlib-compressed cell holding an empty
-    // string after a longer one so that its reader loses the rest of the cell.
-    const matio_compression compression = m ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE;
-    if (!var || Mat_VarWrite(mat, var.get(), compression) != 0) {
+    // Uncompressed. Matrices: zlib (at matio's fixed level) took ~95 % of writing a 20 s
+    // trajectory, 0.09 s or 30 % of its solve, to save a quarter of 3.4 MB of doubles. String
+    // lists: libmatio 1.5.23 writes a zlib-compressed cell holding an empty string after a longer
+    // one so that its reader loses the rest of the cell.
+    if (!var || Mat_VarWrite(mat, var.get(), MAT_COMPRESSION_NONE) != 0) {
       const std::string why = matio_detail::take_last_message();
       return io_error(fmt::format("{}: cannot write variable '{}'{}{}", path, v.name,
                                   why.empty() ? "" : ": ", why));

@@ -49,7 +49,7 @@ Expected<std::vector<double>> read_coefficient_argument(std::string_view text,
                                                         const std::string& field);
 
 enum class MatVersion {
-  kV5,   ///< MATLAB 5 format (MATLAB's -v7 default, zlib-compressed); any matio build
+  kV5,   ///< MATLAB 5 format (what MATLAB's -v7 default reads; written uncompressed); any matio build
   kV73,  ///< MATLAB 7.3 (HDF5); only when libmatio is built with HDF5 (mat_version_supported)
 };
 std::string to_string(MatVersion v);  ///< "5", "7.3"
