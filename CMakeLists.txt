@@ -88,6 +88,8 @@ endif()
 # MATLAB MAT-files (core stage, private); Debian's libmatio ships only a pkg-config file.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(matio REQUIRED IMPORTED_TARGET matio)
+# LAPACK's real Schur form for the larger Lyapunov solves (design stage, private); optional.
+include(cmake/ermcsiLapack.cmake)
 
 # ermcsi/version.h: the version, and the commit at configure time ("unknown" outside git).
 set(ERMCSI_GIT_COMMIT "unknown")

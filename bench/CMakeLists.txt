@@ -10,3 +10,5 @@ if(ERMCSI_WITH_MPI)
   add_executable(mpi_dispatch_pingpong mpi/mpi_dispatch_pingpong.cpp)
   target_link_libraries(mpi_dispatch_pingpong PRIVATE MPI::MPI_CXX)
 endif()
+# The Lyapunov benchmark also times the solver's Eigen-only path (src/design/lyapunov_internal.h).
+target_include_directories(bench_lyapunov PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -1,12 +1,15 @@
 // Time per Lyapunov solve (eq. 14) at the defaults, checks included (residual in long double,
-// symmetry, the 1-norm condition estimate; one refinement step): the 4x4 paper case and a 60x60
-// dense Hurwitz case, and for comparison the exact condition (SVD of the 16x16 Kronecker
-// operator, LyapunovOptions::kronecker_max_order = 16) and the 60x60 solve without refinement.
+// symmetry, the 1-norm condition estimate; one refinement step): the 4x4 paper case, the 14x14
+// reference model of a 7-joint arm (Eigen's Schur form, n < 16), 60x60 and 100x100 dense Hurwitz
+// cases (LAPACK's Schur form when linked), and for comparison the exact condition (SVD of the
+// 16x16 Kronecker operator, LyapunovOptions::kronecker_max_order = 16), the 60x60 solve without
+// refinement and the 60x60 solve on Eigen's Schur form (the path without LAPACK).
 // SciPy's solve_continuous_lyapunov on this machine: 19.3 µs (4x4) and 1.22 ms (60x60).
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "design/lyapunov_internal.h"
 #include "ermcsi/design/compensator.h"
 #include "ermcsi/design/lyapunov.h"
 
@@ -38,6 +41,14 @@ void BM_LyapunovPaper4x4ExactCondition(benchmark::State& state) {
 }
 BENCHMARK(BM_LyapunovPaper4x4ExactCondition);
 
+// The paper's design for a 7-joint arm (DesignOptions::paper(7)): its 14x14 reference model and Q.
+void BM_LyapunovArm14(benchmark::State& state) {
+  auto r = ermcsi::synthesize(ermcsi::DesignOptions::paper(7));
+  const Eigen::MatrixXd A = r->model.Abar, Q = r->Q;
+  for (auto _ : state) benchmark::DoNotOptimize(ermcsi::solve_lyapunov(A, Q));
+}
+BENCHMARK(BM_LyapunovArm14);
+
 void BM_LyapunovDense60(benchmark::State& state) {
   const Eigen::MatrixXd A = dense_hurwitz(60, 42);
   const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(60, 60);
@@ -53,6 +64,20 @@ void BM_LyapunovDense60NoRefinement(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(ermcsi::solve_lyapunov(A, Q, o));
 }
 BENCHMARK(BM_LyapunovDense60NoRefinement)->Unit(benchmark::kMillisecond);
+
+void BM_LyapunovDense60EigenSchur(benchmark::State& state) {
+  const Eigen::MatrixXd A = dense_hurwitz(60, 42);
+  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(60, 60);
+  for (auto _ : state) benchmark::DoNotOptimize(ermcsi::detail::solve_lyapunov_eigen_schur(A, Q));
+}
+BENCHMARK(BM_LyapunovDense60EigenSchur)->Unit(benchmark::kMillisecond);
+
+void BM_LyapunovDense100(benchmark::State& state) {
+  const Eigen::MatrixXd A = dense_hurwitz(100, 42);
+  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(100, 100);
+  for (auto _ : state) benchmark::DoNotOptimize(ermcsi::solve_lyapunov(A, Q));
+}
+BENCHMARK(BM_LyapunovDense100)->Unit(benchmark::kMillisecond);
 
 void BM_SynthesizePaper(benchmark::State& state) {
   const auto o = ermcsi::DesignOptions::paper();

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "ermcsi/core/checks.h"
+#include "lapack_schur.h"
+#include "lyapunov_internal.h"
 
 namespace ermcsi {
 namespace {
@@ -21,6 +23,79 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // upper bound on n (kSmallOrder), whose matrices live on the stack. The small kind makes the
 // 4x4 paper solve allocation-free; both run the same arithmetic in the same order.
 constexpr int kSmallOrder = 8;
+
+// From this order on, the heap path takes the real Schur form from LAPACK (when linked) and forms
+// its long-double residuals with the dot kernels below instead of Eigen's long-double products.
+// Measured (reference LAPACK 3.11, one process, Schur form alone): dhseqr route vs Eigen's
+// RealSchur 21 vs 27 µs at n = 10, 41 vs 44 µs at n = 14, 102 vs 117 µs at n = 20, 1.25 vs
+// 1.70 ms at n = 60. Below 16 the gain is under 10 % of a few µs, and keeping n <= 15 on the
+// Eigen path keeps the designs of the shipped robots (12 and 14 states) bit-identical.
+constexpr int kLargeOrder = 16;
+
+// Σ_k a_k x_k + Σ_k b_k c_k accumulated in long double. Eigen's long-double product kernel keeps
+// more accumulators than the x87 stack holds and spills (measured 0.74 ms for one 60x60 product,
+// 25x its double kernel); four accumulators over contiguous columns stay in registers.
+long double dot2_long(const double* a, const double* x, const double* b, const double* c, int n) {
+  long double s0 = 0.0L, s1 = 0.0L, s2 = 0.0L, s3 = 0.0L;
+  int k = 0;
+  for (; k + 1 < n; k += 2) {
+    s0 += static_cast<long double>(a[k]) * x[k];
+    s1 += static_cast<long double>(b[k]) * c[k];
+    s2 += static_cast<long double>(a[k + 1]) * x[k + 1];
+    s3 += static_cast<long double>(b[k + 1]) * c[k + 1];
+  }
+  if (k < n) {
+    s0 += static_cast<long double>(a[k]) * x[k];
+    s1 += static_cast<long double>(b[k]) * c[k];
+  }
+  return (s0 + s2) + (s1 + s3);
+}
+
+// AᵀX + XA + Q in long double, rounded once: R_ij = Q_ij + Σ_k A_ki X_kj + Σ_k (Xᵀ)_ki A_kj,
+// every sum over contiguous columns (Xᵀ is formed once).
+Eigen::MatrixXd residual_long_dots(const Eigen::MatrixXd& A, const Eigen::MatrixXd& X,
+                                   const Eigen::MatrixXd& Q) {
+  const int n = static_cast<int>(A.rows());
+  const Eigen::MatrixXd Xt = X.transpose();
+  Eigen::MatrixXd R(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      R(i, j) = static_cast<double>(
+          Q(i, j) + dot2_long(&A(0, i), &X(0, j), &Xt(0, i), &A(0, j), n));
+  return R;
+}
+
+// The same for a symmetric P: PA = (AᵀP)ᵀ, so S = AᵀP once (kept in long double) and
+// R = S + Sᵀ + Q.
+Eigen::MatrixXd residual_long_dots_symmetric(const Eigen::MatrixXd& A, const Eigen::MatrixXd& P,
+                                             const Eigen::MatrixXd& Q) {
+  const int n = static_cast<int>(A.rows());
+  LMatrix S(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; i += 2) {
+      // Two columns of A against one of P per pass: dot2_long's second sum is the next row of S.
+      const int i2 = std::min(i + 1, n - 1);
+      long double s0 = 0.0L, s1 = 0.0L, t0 = 0.0L, t1 = 0.0L;
+      const double *a = &A(0, i), *b = &A(0, i2), *p = &P(0, j);
+      int k = 0;
+      for (; k + 1 < n; k += 2) {
+        s0 += static_cast<long double>(a[k]) * p[k];
+        t0 += static_cast<long double>(b[k]) * p[k];
+        s1 += static_cast<long double>(a[k + 1]) * p[k + 1];
+        t1 += static_cast<long double>(b[k + 1]) * p[k + 1];
+      }
+      if (k < n) {
+        s0 += static_cast<long double>(a[k]) * p[k];
+        t0 += static_cast<long double>(b[k]) * p[k];
+      }
+      S(i, j) = s0 + s1;
+      S(i2, j) = t0 + t1;
+    }
+  Eigen::MatrixXd R(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) R(i, j) = static_cast<double>(S(i, j) + S(j, i) + Q(i, j));
+  return R;
+}
 
 template <int MaxN>
 struct Kernel {
@@ -37,19 +112,33 @@ struct Kernel {
   int blocks = 0;
   double scale = 0.0;
   Mat Y, Z;  // workspace of solve(): allocated once per solve_lyapunov call, reused
+  const char* schur_method = "";
 
-  Status factor(const Eigen::MatrixXd& A) {
+  // use_lapack: the Schur form from LAPACK when linked (from kLargeOrder on); the rest is the same.
+  Status factor(const Eigen::MatrixXd& A, bool use_lapack) {
+    if constexpr (MaxN == Eigen::Dynamic) {
+      if (use_lapack && lapack::available()) {
+        ERMCSI_RETURN_IF_ERROR(lapack::real_schur(A, &T, &U));
+        schur_method = "lapack dhseqr";
+        return index_blocks();
+      }
+    }
     const Mat Am = A;
     Eigen::RealSchur<Mat> schur(Am);
     if (schur.info() != Eigen::Success)
       return numerical_failure("Lyapunov solve: the real Schur decomposition did not converge");
     U = schur.matrixU();
     T = schur.matrixT();
-    const int n = static_cast<int>(A.rows());
+    schur_method = "eigen";
+    return index_blocks();
+  }
+
+  Status index_blocks() {
+    const int n = static_cast<int>(T.rows());
     start.resize(n + 1);
     blocks = 0;
-    // Eigen writes exact zeros below the diagonal between blocks, so a non-zero subdiagonal
-    // entry marks a 2x2 block of a complex pair.
+    // Eigen and LAPACK write exact zeros below the diagonal between blocks, so a non-zero
+    // subdiagonal entry marks a 2x2 block of a complex pair.
     for (int i = 0; i < n; i += (i + 1 < n && T(i + 1, i) != 0.0) ? 2 : 1) start(blocks++) = i;
     start(blocks) = n;
     scale = std::max(T.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
@@ -268,20 +357,34 @@ namespace {
 template <int MaxN>
 Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
                                              const Eigen::MatrixXd& Q_in,
-                                             const LyapunovOptions& options) {
+                                             const LyapunovOptions& options, bool large,
+                                             bool lapack_schur) {
   using K = Kernel<MaxN>;
   using Mat = typename K::Mat;
   const int n = static_cast<int>(A_in.rows());
   const Mat A = A_in;
   const Mat Qs = 0.5 * (Q_in + Q_in.transpose());
+  auto residual = [&](const Mat& X) -> Mat {
+    if constexpr (MaxN == Eigen::Dynamic) {
+      if (large) return residual_long_dots(A, X, Qs);
+    }
+    return K::residual_long(A, X, Qs);
+  };
+  auto residual_symmetric = [&](const Mat& P) -> Mat {
+    if constexpr (MaxN == Eigen::Dynamic) {
+      if (large) return residual_long_dots_symmetric(A, P, Qs);
+    }
+    return K::residual_long_symmetric(A, P, Qs);
+  };
 
   K k;
-  ERMCSI_RETURN_IF_ERROR(k.factor(A_in));
+  ERMCSI_RETURN_IF_ERROR(k.factor(A_in, large && lapack_schur));
   Mat X(n, n), dX(n, n);
   ERMCSI_RETURN_IF_ERROR(k.solve(-Qs, &X));
   LyapunovSolution s;
+  s.schur_method = k.schur_method;
   for (int step = 0; step < options.refinement_steps; ++step) {
-    ERMCSI_RETURN_IF_ERROR(k.solve(-K::residual_long(A, X, Qs), &dX));
+    ERMCSI_RETURN_IF_ERROR(k.solve(-residual(X), &dX));
     X += dX;
     s.refinement_steps = step + 1;
   }
@@ -289,7 +392,7 @@ Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
   s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
   const Mat P = 0.5 * (X + X.transpose());
   s.P = P;
-  s.residual = K::residual_long_symmetric(A, P, Qs).norm();
+  s.residual = residual_symmetric(P).norm();
   const double pnorm = P.norm();
   const double denom = 2.0 * A.norm() * pnorm + Qs.norm();
   s.relative_residual = denom > 0.0 ? s.residual / denom : 0.0;
@@ -319,9 +422,25 @@ Expected<LyapunovSolution> solve_lyapunov(const Eigen::MatrixXd& A, const Eigen:
                                           const LyapunovOptions& options) {
   ERMCSI_RETURN_IF_ERROR(options.Validate());
   ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
-  if (A.rows() <= kSmallOrder) return solve_lyapunov_in<kSmallOrder>(A, Q, options);
-  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options);
+  if (A.rows() <= kSmallOrder) return solve_lyapunov_in<kSmallOrder>(A, Q, options, false, false);
+  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options, A.rows() >= kLargeOrder, true);
 }
+
+namespace detail {
+
+Expected<LyapunovSolution> solve_lyapunov_eigen_schur(const Eigen::MatrixXd& A,
+                                                      const Eigen::MatrixXd& Q,
+                                                      const LyapunovOptions& options) {
+  ERMCSI_RETURN_IF_ERROR(options.Validate());
+  ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
+  if (A.rows() <= kSmallOrder) return solve_lyapunov_in<kSmallOrder>(A, Q, options, false, false);
+  // As solve_lyapunov (the same residual kernels), only the Schur form always from Eigen.
+  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options, A.rows() >= kLargeOrder, false);
+}
+
+int lyapunov_large_order() { return kLargeOrder; }
+
+}  // namespace detail
 
 Status LyapOptions::Validate() const {
   ERMCSI_RETURN_IF_ERROR(solver.Validate());

@@ -1,7 +1,8 @@
 // Continuous-time Lyapunov equation Aᵀ P + P A = −Q (eq. 14) by the Bartels–Stewart method on
-// Eigen's real Schur form. Eigen 3.4 has no Lyapunov/Sylvester solver of its own (its
-// unsupported MatrixFunctions module has none either), so the quasi-triangular back substitution
-// is implemented here, in the style of SLICOT SB03MY, with 1x1/2x2 diagonal blocks.
+// the real Schur form: Eigen's below order 16, LAPACK's (dhseqr) from 16 on when the build links
+// LAPACK. Eigen 3.4 has no Lyapunov/Sylvester solver of its own (its unsupported MatrixFunctions
+// module has none either), so the quasi-triangular back substitution is implemented here, in
+// the style of SLICOT SB03MY, with 1x1/2x2 diagonal blocks.
 #pragma once
 
 #include <Eigen/Dense>
@@ -45,6 +46,9 @@ struct LyapunovSolution {
   double kronecker_condition = 0.0;
   std::string condition_method;  ///< "kronecker-svd" or "1-norm estimate"
   int refinement_steps = 0;      ///< steps actually taken
+  /// Where the real Schur form came from: "eigen" (Eigen's RealSchur: n < 16, or a build without
+  /// LAPACK) or "lapack dhseqr" (dgehrd + dorghr + dhseqr, n >= 16).
+  std::string schur_method;
 };
 
 /// Solves Aᵀ P + P A = −Q for P (n x n). A: n x n, any matrix with λ_i + λ_j ≠ 0 for all

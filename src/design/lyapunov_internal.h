@@ -1,0 +1,21 @@
+// Hooks of the Lyapunov solver for its tests and benchmarks (design stage, private).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "ermcsi/core/status.h"
+#include "ermcsi/design/lyapunov.h"
+
+namespace ermcsi::detail {
+
+/// solve_lyapunov with the real Schur form always from Eigen, even where the build would take
+/// it from LAPACK (n >= lyapunov_large_order()): the second method the LAPACK path is tested
+/// against. Same errors as solve_lyapunov.
+Expected<LyapunovSolution> solve_lyapunov_eigen_schur(const Eigen::MatrixXd& A,
+                                                      const Eigen::MatrixXd& Q,
+                                                      const LyapunovOptions& options = {});
+
+/// The order from which solve_lyapunov takes the Schur form from LAPACK (when linked).
+int lyapunov_large_order();
+
+}  // namespace ermcsi::detail
