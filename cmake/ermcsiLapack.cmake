@@ -1,12 +1,15 @@
 # LAPACK for the Lyapunov solver's larger orders (src/design/lapack_schur.cpp): the real Schur
-# form from dgehrd + dorghr + dhseqr, about 25 % faster than Eigen's RealSchur at n = 60 (Debian's
-# reference LAPACK 3.11). Without LAPACK the solver uses Eigen's Schur form at every order, with
-# the same results to rounding.
+# form from dgehrd + dorghr + dhseqr from order 16 on. Off by default, because measured it is
+# not faster than Eigen's RealSchur compiled at -O3 (n = 60: 1.33 ms reference LAPACK 3.11,
+# 1.07 ms ATLAS, about 0.85-1.2 ms OpenBLAS 0.3.21, against Eigen's 0.85 ms; the numbers in
+# src/design/lyapunov.cpp at kLargeOrder); it stays for a faster LAPACK (an optimised dlahqr) and
+# as the tested second factorisation. Without it the solver uses Eigen's Schur form at every
+# order, with the same results to rounding.
 #
 # Result: ERMCSI_LAPACK_FOUND (ON: the design stage links LAPACK::LAPACK privately and is compiled
 # with ERMCSI_HAVE_LAPACK).
 
-option(ERMCSI_WITH_LAPACK "Use LAPACK's real Schur form in the Lyapunov solver when found" ON)
+option(ERMCSI_WITH_LAPACK "Use LAPACK's real Schur form in the Lyapunov solver (n >= 16) when found" OFF)
 set(ERMCSI_LAPACK_FOUND OFF)
 if(ERMCSI_WITH_LAPACK)
   # Only LAPACK routines are called, no BLAS: the plain libblas/liblapack names (Debian's
@@ -28,5 +31,6 @@ elseif(ERMCSI_WITH_LAPACK)
   message(STATUS "Lyapunov solver: Eigen's real Schur form at every order (LAPACK not found; "
                  "install liblapack-dev)")
 else()
-  message(STATUS "Lyapunov solver: Eigen's real Schur form at every order (ERMCSI_WITH_LAPACK=OFF)")
+  message(STATUS "Lyapunov solver: Eigen's real Schur form at every order (ERMCSI_WITH_LAPACK=OFF, "
+                 "the default: LAPACK's is not faster)")
 endif()

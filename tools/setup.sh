@@ -13,7 +13,7 @@ cd "$(dirname "$0")/.."
 packages="cmake ninja-build g++ pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libfmt-dev
   catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libsundials-dev libbenchmark-dev
   librsvg2-bin liburdfdom-dev liborocos-kdl-dev libboost-dev libopenmpi-dev openmpi-bin libmatio-dev
-  pybind11-dev python3-dev python3-numpy liblapack-dev libblas-dev"
+  pybind11-dev python3-dev python3-numpy"
 [ "$job" = sanitize ] && packages="$packages clang-14 libclang-rt-14-dev"
 missing=""
 for p in $packages; do

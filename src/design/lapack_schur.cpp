@@ -27,7 +27,7 @@ void dhseqr_(const char* job, const char* compz, const int* n, const int* ilo, c
 bool available() { return true; }
 
 // dgehrd + dorghr + dhseqr rather than dgees: the same algorithm without dgees' balancing pass
-// and eigenvalue sorting logic, measured 5-8 % faster at n = 60 (reference LAPACK 3.11).
+// and eigenvalue sorting logic, measured 1-8 % faster at n = 60 (reference LAPACK 3.11, ATLAS).
 Status real_schur(const Eigen::MatrixXd& M, Eigen::MatrixXd* T, Eigen::MatrixXd* U) {
   const int n = static_cast<int>(M.rows());
   const int one = 1;

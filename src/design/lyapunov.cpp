@@ -24,12 +24,15 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // 4x4 paper solve allocation-free; both run the same arithmetic in the same order.
 constexpr int kSmallOrder = 8;
 
-// From this order on, the heap path takes the real Schur form from LAPACK (when linked) and forms
-// its long-double residuals with the dot kernels below instead of Eigen's long-double products.
-// Measured (reference LAPACK 3.11, one process, Schur form alone): dhseqr route vs Eigen's
-// RealSchur 21 vs 27 µs at n = 10, 41 vs 44 µs at n = 14, 102 vs 117 µs at n = 20, 1.25 vs
-// 1.70 ms at n = 60. Below 16 the gain is under 10 % of a few µs, and keeping n <= 15 on the
-// Eigen path keeps the designs of the shipped robots (12 and 14 states) bit-identical.
+// From this order on, the heap path forms its long-double residuals with the dot kernels below
+// instead of Eigen's long-double products, sums the triangular solves' updates in four partial
+// sums (dot4), and takes the real Schur form from LAPACK when the build was configured with
+// ERMCSI_WITH_LAPACK=ON. Below 16 nothing changes, so the paper's 4x4 design and the shipped
+// robots' 12- and 14-state designs stay bit-identical; at n = 16 the new kernels save a few µs.
+// LAPACK is off by default because it is not faster here: Schur form alone, -O3, one process,
+// n = 16 / 60 / 100: Eigen's RealSchur 30 µs / 0.85 ms / 4.9 ms, dgehrd + dorghr + dhseqr with
+// reference LAPACK 3.11 34 µs / 1.33 ms / 6.2 ms, with ATLAS 52 µs / 1.07 ms / 5.3 ms (OpenBLAS
+// 0.3.21 about Eigen's speed); all run the same double-shift QR (dlahqr below n = 75).
 constexpr int kLargeOrder = 16;
 
 // Σ_k a_k x_k + Σ_k b_k c_k accumulated in long double. Eigen's long-double product kernel keeps
@@ -49,6 +52,22 @@ long double dot2_long(const double* a, const double* x, const double* b, const d
     s1 += static_cast<long double>(b[k]) * c[k];
   }
   return (s0 + s2) + (s1 + s3);
+}
+
+// Σ_k x[k·sx] y[k·sy] in four partial sums, for the large path's update sums in the triangular
+// solves: one chain of dependent additions is bound by the adder's latency, four overlap.
+// (Below kLargeOrder the single chain stays, for bit-identical small designs.)
+double dot4(const double* x, Eigen::Index sx, const double* y, Eigen::Index sy, int len) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  int k = 0;
+  for (; k + 3 < len; k += 4) {
+    s0 += x[k * sx] * y[k * sy];
+    s1 += x[(k + 1) * sx] * y[(k + 1) * sy];
+    s2 += x[(k + 2) * sx] * y[(k + 2) * sy];
+    s3 += x[(k + 3) * sx] * y[(k + 3) * sy];
+  }
+  for (; k < len; ++k) s0 += x[k * sx] * y[k * sy];
+  return (s0 + s1) + (s2 + s3);
 }
 
 // AᵀX + XA + Q in long double, rounded once: R_ij = Q_ij + Σ_k A_ki X_kj + Σ_k (Xᵀ)_ki A_kj,
@@ -113,9 +132,12 @@ struct Kernel {
   double scale = 0.0;
   Mat Y, Z;  // workspace of solve(): allocated once per solve_lyapunov call, reused
   const char* schur_method = "";
+  bool large = false;  // n >= kLargeOrder: the dot4 update sums
 
-  // use_lapack: the Schur form from LAPACK when linked (from kLargeOrder on); the rest is the same.
-  Status factor(const Eigen::MatrixXd& A, bool use_lapack) {
+  // large_order: n >= kLargeOrder (the dot4 update sums); use_lapack: the Schur form from LAPACK
+  // when linked. The rest is the same.
+  Status factor(const Eigen::MatrixXd& A, bool large_order, bool use_lapack) {
+    large = large_order;
     if constexpr (MaxN == Eigen::Dynamic) {
       if (use_lapack && lapack::available()) {
         ERMCSI_RETURN_IF_ERROR(lapack::real_schur(A, &T, &U));
@@ -216,6 +238,12 @@ struct Kernel {
         for (int j = 0; j < q; ++j)
           for (int i = 0; i < p; ++i) {
             double r = Yz(k0 + i, l0 + j);
+            if (large) {
+              r -= dot4(&T(0, k0 + i), 1, &Yz(0, l0 + j), 1, k0);
+              r -= dot4(&Yz(k0 + i, 0), n, &T(0, l0 + j), 1, l0);
+              R[j * p + i] = r;
+              continue;
+            }
             const double* t = &T(0, k0 + i);
             const double* z = &Yz(0, l0 + j);
             double s = 0.0;
@@ -232,7 +260,6 @@ struct Kernel {
           for (int i = 0; i < p; ++i) Yz(k0 + i, l0 + j) = W[j * p + i];
       }
     }
-    (void)n;
     return Status::Ok();
   }
 
@@ -248,6 +275,15 @@ struct Kernel {
         for (int j = 0; j < q; ++j)
           for (int i = 0; i < p; ++i) {
             double r = Gw(k0 + i, l0 + j);
+            if (large) {
+              const int a0 = k0 + p, b0 = l0 + q;
+              r -= dot4(&T(k0 + i, std::min(a0, n - 1)), n, &Gw(std::min(a0, n - 1), l0 + j), 1,
+                        n - a0);
+              r -= dot4(&Gw(k0 + i, std::min(b0, n - 1)), n, &T(l0 + j, std::min(b0, n - 1)), n,
+                        n - b0);
+              R[j * p + i] = r;
+              continue;
+            }
             for (int a = k0 + p; a < n; ++a) r -= T(k0 + i, a) * Gw(a, l0 + j);
             for (int b = l0 + q; b < n; ++b) r -= Gw(k0 + i, b) * T(l0 + j, b);
             R[j * p + i] = r;
@@ -378,7 +414,7 @@ Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
   };
 
   K k;
-  ERMCSI_RETURN_IF_ERROR(k.factor(A_in, large && lapack_schur));
+  ERMCSI_RETURN_IF_ERROR(k.factor(A_in, large, large && lapack_schur));
   Mat X(n, n), dX(n, n);
   ERMCSI_RETURN_IF_ERROR(k.solve(-Qs, &X));
   LyapunovSolution s;

@@ -1,6 +1,8 @@
-// The Lyapunov solver's large-order path (n >= 16: LAPACK's real Schur form when linked, the
-// long-double residual dot kernels) against the same solver on Eigen's Schur form (a second,
-// independent factorisation), and against the long-double Kronecker solve where that is cheap.
+// The Lyapunov solver's large-order path (n >= 16: the long-double residual dot kernels, the
+// four-sum triangular updates, and LAPACK's real Schur form in a build with ERMCSI_WITH_LAPACK=ON)
+// against the long-double Kronecker solve where that is cheap, against Eigen's long-double
+// products, and (with LAPACK) against the same solver on Eigen's Schur form, a second,
+// independent factorisation; without LAPACK that comparison holds trivially.
 #include <catch2/catch.hpp>
 
 #include <Eigen/QR>

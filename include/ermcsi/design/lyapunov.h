@@ -1,6 +1,7 @@
 // Continuous-time Lyapunov equation Aᵀ P + P A = −Q (eq. 14) by the Bartels–Stewart method on
-// the real Schur form: Eigen's below order 16, LAPACK's (dhseqr) from 16 on when the build links
-// LAPACK. Eigen 3.4 has no Lyapunov/Sylvester solver of its own (its unsupported MatrixFunctions
+// the real Schur form: Eigen's, or from order 16 on LAPACK's (dhseqr) when the build was
+// configured with ERMCSI_WITH_LAPACK=ON (off by default: not faster, cmake/ermcsiLapack.cmake).
+// Eigen 3.4 has no Lyapunov/Sylvester solver of its own (its unsupported MatrixFunctions
 // module has none either), so the quasi-triangular back substitution is implemented here, in
 // the style of SLICOT SB03MY, with 1x1/2x2 diagonal blocks.
 #pragma once
@@ -46,8 +47,8 @@ struct LyapunovSolution {
   double kronecker_condition = 0.0;
   std::string condition_method;  ///< "kronecker-svd" or "1-norm estimate"
   int refinement_steps = 0;      ///< steps actually taken
-  /// Where the real Schur form came from: "eigen" (Eigen's RealSchur: n < 16, or a build without
-  /// LAPACK) or "lapack dhseqr" (dgehrd + dorghr + dhseqr, n >= 16).
+  /// Where the real Schur form came from: "eigen" (Eigen's RealSchur) or "lapack dhseqr"
+  /// (dgehrd + dorghr + dhseqr: n >= 16 in a build with ERMCSI_WITH_LAPACK=ON).
   std::string schur_method;
 };
 
