@@ -131,7 +131,6 @@ struct Kernel {
   int blocks = 0;
   double scale = 0.0;
   Mat Y, Z;  // workspace of solve(): allocated once per solve_lyapunov call, reused
-  const char* schur_method = "";
   bool large = false;  // n >= kLargeOrder: the dot4 update sums
 
   // large_order: n >= kLargeOrder (the dot4 update sums); use_lapack: the Schur form from LAPACK
@@ -141,7 +140,6 @@ struct Kernel {
     if constexpr (MaxN == Eigen::Dynamic) {
       if (use_lapack && lapack::available()) {
         ERMCSI_RETURN_IF_ERROR(lapack::real_schur(A, &T, &U));
-        schur_method = "lapack dhseqr";
         return index_blocks();
       }
     }
@@ -151,7 +149,6 @@ struct Kernel {
       return numerical_failure("Lyapunov solve: the real Schur decomposition did not converge");
     U = schur.matrixU();
     T = schur.matrixT();
-    schur_method = "eigen";
     return index_blocks();
   }
 
@@ -418,7 +415,6 @@ Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
   Mat X(n, n), dX(n, n);
   ERMCSI_RETURN_IF_ERROR(k.solve(-Qs, &X));
   LyapunovSolution s;
-  s.schur_method = k.schur_method;
   for (int step = 0; step < options.refinement_steps; ++step) {
     ERMCSI_RETURN_IF_ERROR(k.solve(-residual(X), &dX));
     X += dX;
@@ -475,6 +471,10 @@ Expected<LyapunovSolution> solve_lyapunov_eigen_schur(const Eigen::MatrixXd& A,
 }
 
 int lyapunov_large_order() { return kLargeOrder; }
+
+const char* lyapunov_schur_method(int n) {
+  return n >= kLargeOrder && lapack::available() ? "lapack dhseqr" : "eigen";
+}
 
 }  // namespace detail
 

@@ -15,7 +15,12 @@ Expected<LyapunovSolution> solve_lyapunov_eigen_schur(const Eigen::MatrixXd& A,
                                                       const Eigen::MatrixXd& Q,
                                                       const LyapunovOptions& options = {});
 
-/// The order from which solve_lyapunov takes the Schur form from LAPACK (when linked).
+/// The order from which solve_lyapunov takes its large-order path (and the Schur form from
+/// LAPACK, when linked).
 int lyapunov_large_order();
+
+/// Where solve_lyapunov takes the real Schur form from at order n: "eigen" (Eigen's RealSchur)
+/// or "lapack dhseqr" (dgehrd + dorghr + dhseqr: n >= 16 in a build with ERMCSI_WITH_LAPACK=ON).
+const char* lyapunov_schur_method(int n);
 
 }  // namespace ermcsi::detail

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "design/lapack_schur.h"
 #include "design/lyapunov_internal.h"
@@ -79,8 +80,7 @@ TEST_CASE("Lyapunov large path: LAPACK and Eigen Schur forms give the same P", "
       auto e = ermcsi::detail::solve_lyapunov_eigen_schur(A, Q);
       REQUIRE((s.ok() && e.ok()));
       INFO("n " << n << " kind " << kind << " condition " << s->condition);
-      CHECK(s->schur_method == expected_schur());
-      CHECK(e->schur_method == "eigen");
+      CHECK(std::string(ermcsi::detail::lyapunov_schur_method(n)) == expected_schur());
       // Both are backward stable solves of the same problem, each within ~κε of the true P
       // (κ = condition, an upper bound): the two differ by at most about twice that.
       CHECK(rel(s->P, e->P) <= std::max(1e-13, 2.0 * s->condition * 1e-16));
@@ -103,7 +103,7 @@ TEST_CASE("Lyapunov large path: agrees with the long-double Kronecker solve at n
   auto k = ermcsi::solve_lyapunov_kronecker(A, Q);
   REQUIRE((s.ok() && k.ok()));
   INFO("condition " << s->condition);
-  CHECK(s->schur_method == expected_schur());
+  CHECK(std::string(ermcsi::detail::lyapunov_schur_method(16)) == expected_schur());
   // The tolerance of the 12x12 test in test_lyapunov.cpp.
   CHECK(rel(s->P, *k) <= std::max(1e-13, s->condition * 1e-15));
 }

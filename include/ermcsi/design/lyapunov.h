@@ -47,9 +47,6 @@ struct LyapunovSolution {
   double kronecker_condition = 0.0;
   std::string condition_method;  ///< "kronecker-svd" or "1-norm estimate"
   int refinement_steps = 0;      ///< steps actually taken
-  /// Where the real Schur form came from: "eigen" (Eigen's RealSchur) or "lapack dhseqr"
-  /// (dgehrd + dorghr + dhseqr: n >= 16 in a build with ERMCSI_WITH_LAPACK=ON).
-  std::string schur_method;
 };
 
 /// Solves Aᵀ P + P A = −Q for P (n x n). A: n x n, any matrix with λ_i + λ_j ≠ 0 for all
