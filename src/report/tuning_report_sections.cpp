@@ -330,6 +330,8 @@ std::string tuning_requirements_section(const TuningRunResult& run) {
         std::string start = "";
         if (i < t.paper_outcomes.size() && k < t.paper_outcomes[i].checks.size())
           start = fmt_sig(t.paper_outcomes[i].checks[k].value, 4);
+        else if (i < t.paper_outcomes.size() && !t.paper_outcomes[i].ok)
+          start = "no value: the run did not complete";  // e.g. a start PID that falls over
         rows.push_back({pipe_free(c.requirement), o.scenario + " [" + o.variant + "]",
                         c.joint ? std::to_string(c.joint) : "", start, fmt_sig(c.value, 4),
                         fmt_sig(c.bound, 4), fmt_sig(c.margin, 3),

@@ -116,3 +116,23 @@ TEST_CASE("tuning step plots follow the tuned runs and clip a diverging start wi
   CHECK_FALSE(whole.y_max);
   CHECK(whole.series[2].label == "paper pid");
 }
+
+TEST_CASE("requirements table: a start run that did not complete says so instead of a blank",
+          "[report][tuning]") {
+  TuningRunResult run;  // default problem: the default requirements (non-empty)
+  REQUIRE_FALSE(run.problem.requirements.empty());
+  VariantOutcome tuned;
+  tuned.scenario = "paper-strict";
+  tuned.variant = "nominal";
+  tuned.ok = true;
+  tuned.checks.push_back({"sink <= 0.6 rad", 0, 0.415, 0.6019, 0.187});
+  VariantOutcome start = tuned;
+  start.ok = false;
+  start.failure = "simulation diverged at t = 1.2 s";
+  start.checks.clear();
+  run.main.tuned_outcomes = {tuned};
+  run.main.paper_outcomes = {start};
+  const std::string md = tuning_requirements_section(run);
+  CHECK(md.find("no value: the run did not complete") != std::string::npos);
+  CHECK(md.find("| 0.415 |") != std::string::npos);
+}
