@@ -17,10 +17,12 @@
 #include <vector>
 
 #include "ermcsi/sim/simulator.h"
+#include "paper_run_compare.h"
 
 namespace {
 
 using namespace ermcsi;
+using bench::max_theta_difference;
 
 struct Case {
   std::string name;
@@ -37,22 +39,10 @@ std::vector<Case> controllers() {
   return c;
 }
 
-double max_theta_difference(const Trajectory& a, const Trajectory& b) {
-  double e = 0.0;
-  for (size_t k = 0; k < std::min(a.t.size(), b.t.size()); ++k)
-    e = std::max(e, (a.theta[k] - b.theta[k]).cwiseAbs().maxCoeff());
-  return e;
-}
-
 SimulatorOptions with(double coefficient, double rtol, double atol_scale) {
   SimulatorOptions o;
   o.newton_convergence_coefficient = coefficient;
-  o.rtol = rtol;
-  o.atol_angle *= atol_scale;
-  o.atol_velocity *= atol_scale;
-  o.atol_error_state *= atol_scale;
-  o.atol_gain *= atol_scale;
-  return o;
+  return bench::with_tolerances(o, rtol, atol_scale);
 }
 
 struct Summary {

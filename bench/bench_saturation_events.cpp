@@ -18,10 +18,12 @@
 #include <vector>
 
 #include "ermcsi/sim/simulator.h"
+#include "paper_run_compare.h"
 
 namespace {
 
 using namespace ermcsi;
+using bench::max_theta_difference;
 
 struct Case {
   std::string name;
@@ -40,22 +42,6 @@ std::vector<Case> controllers(const std::string& scenario) {
     c.back().spec.anti_windup = true;
   }
   return c;
-}
-
-double max_theta_difference(const Trajectory& a, const Trajectory& b) {
-  double e = 0.0;
-  for (size_t k = 0; k < std::min(a.t.size(), b.t.size()); ++k)
-    e = std::max(e, (a.theta[k] - b.theta[k]).cwiseAbs().maxCoeff());
-  return e;
-}
-
-SimulatorOptions scaled(SimulatorOptions o, double rtol, double atol_scale) {
-  o.rtol = rtol;
-  o.atol_angle *= atol_scale;
-  o.atol_velocity *= atol_scale;
-  o.atol_error_state *= atol_scale;
-  o.atol_gain *= atol_scale;
-  return o;
 }
 
 }  // namespace
@@ -84,10 +70,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  SimulatorOptions off = scaled(defaults, rtol_off, 1.0), on = scaled(defaults, rtol_on, atol_scale_on);
+  SimulatorOptions off = bench::with_tolerances(defaults, rtol_off, 1.0);
+  SimulatorOptions on = bench::with_tolerances(defaults, rtol_on, atol_scale_on);
   off.saturation_events = false;
   on.saturation_events = true;
-  SimulatorOptions ref = scaled(defaults, defaults.rtol / 100.0, 0.01);
+  SimulatorOptions ref = bench::with_tolerances(defaults, defaults.rtol / 100.0, 0.01);
   ref.saturation_events = false;
   fmt::print("events off: rtol {:g}; events on: rtol {:g}, atols x{:g}; reference: no events, "
              "rtol {:g}, atols x0.01\n\n",
