@@ -450,12 +450,23 @@ Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
 
 }  // namespace
 
-Expected<LyapunovSolution> solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
-                                          const LyapunovOptions& options) {
+namespace {
+
+// Validation and the choice of path shared by solve_lyapunov and its Eigen-only twin:
+// lapack_schur lets the large path take LAPACK's Schur form when the build has it.
+Expected<LyapunovSolution> solve_validated(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
+                                           const LyapunovOptions& options, bool lapack_schur) {
   ERMCSI_RETURN_IF_ERROR(options.Validate());
   ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
   if (A.rows() <= kSmallOrder) return solve_lyapunov_in<kSmallOrder>(A, Q, options, false, false);
-  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options, A.rows() >= kLargeOrder, true);
+  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options, A.rows() >= kLargeOrder, lapack_schur);
+}
+
+}  // namespace
+
+Expected<LyapunovSolution> solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
+                                          const LyapunovOptions& options) {
+  return solve_validated(A, Q, options, true);
 }
 
 namespace detail {
@@ -463,11 +474,8 @@ namespace detail {
 Expected<LyapunovSolution> solve_lyapunov_eigen_schur(const Eigen::MatrixXd& A,
                                                       const Eigen::MatrixXd& Q,
                                                       const LyapunovOptions& options) {
-  ERMCSI_RETURN_IF_ERROR(options.Validate());
-  ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
-  if (A.rows() <= kSmallOrder) return solve_lyapunov_in<kSmallOrder>(A, Q, options, false, false);
   // As solve_lyapunov (the same residual kernels), only the Schur form always from Eigen.
-  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options, A.rows() >= kLargeOrder, false);
+  return solve_validated(A, Q, options, false);
 }
 
 int lyapunov_large_order() { return kLargeOrder; }
