@@ -196,6 +196,16 @@ TEST_CASE("a mistyped q word is named with the allowed words", "[config][design]
         "mean 'identity'?)");
 }
 
+TEST_CASE("a q value with a newline and a NUL in it is echoed on one line, escaped",
+          "[config][design]") {
+  auto file = write_temp("q-newline.toml", "[design]\nq = \"id\\nent\\u0000ity\"\n");
+  auto design = load_design_config(file);
+  REQUIRE_FALSE(design.ok());
+  CHECK(design.message().find('\n') == std::string::npos);
+  CHECK(design.message().find("'id\\nent\\x00ity' is neither 'paper' nor 'identity'") !=
+        std::string::npos);
+}
+
 TEST_CASE("a range error of a file value is located at its line, one a flag set is not",
           "[config][design]") {
   auto file = read_design_overrides(write_temp("dof.toml", "[design]\ndof = 100\n"));

@@ -24,12 +24,40 @@ struct Error {
   std::string message;
 };
 
-inline Error invalid_input(std::string message) {
-  return {ErrorCode::kInvalidInput, std::move(message)};
+/// `message` with every control character (a newline or NUL inside an echoed TOML string, a
+/// file name) written as a C escape (\n, \t, \x00), so an error stays one printable line
+/// whatever the user's input holds.
+inline std::string escape_control_chars(std::string message) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(message.size());
+  for (const char c : message) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 0xf];
+    }
+  }
+  return out;
 }
-inline Error io_error(std::string message) { return {ErrorCode::kIoError, std::move(message)}; }
+
+inline Error invalid_input(std::string message) {
+  return {ErrorCode::kInvalidInput, escape_control_chars(std::move(message))};
+}
+inline Error io_error(std::string message) {
+  return {ErrorCode::kIoError, escape_control_chars(std::move(message))};
+}
 inline Error numerical_failure(std::string message) {
-  return {ErrorCode::kNumericalFailure, std::move(message)};
+  return {ErrorCode::kNumericalFailure, escape_control_chars(std::move(message))};
 }
 
 /// Success, or an Error.
