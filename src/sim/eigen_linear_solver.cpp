@@ -3,13 +3,21 @@
 #include <nvector/nvector_serial.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
+
+#include "sim/small_lu.h"
 
 namespace ermcsi {
 namespace {
 
 // --- the matrix ---------------------------------------------------------------------------------
+
+// A fresh identity for every Jacobian handed out for writing, so that a solver can tell a new J
+// (whose sparsity it must re-examine) from the saved one CVODE reuses across setups.
+std::atomic<unsigned long> g_next_jacobian_id{1};
 
 // M = scale·J + shift·I with J shared between copies (CVODE's saved Jacobian and its working
 // matrix): copying is a pointer copy, and J is only duplicated when written while shared.
@@ -17,9 +25,18 @@ struct MatContent {
   int n = 0;
   std::shared_ptr<Eigen::MatrixXd> J;
   double scale = 1.0, shift = 0.0;
+  unsigned long jacobian_id = 0;  // changes whenever J may have been rewritten
+};
 
-  double operator()(Eigen::Index i, Eigen::Index j) const {
-    return scale * (*J)(i, j) + (i == j ? shift : 0.0);
+// Entries of M read straight from J's storage (no shared_ptr dereference per entry).
+struct MatView {
+  const double* J;
+  int n;
+  double scale, shift;
+  explicit MatView(const MatContent& m) : J(m.J->data()), n(m.n), scale(m.scale), shift(m.shift) {}
+  double operator()(int i, int j) const {
+    return scale * J[static_cast<size_t>(j) * static_cast<size_t>(n) + static_cast<size_t>(i)] +
+           (i == j ? shift : 0.0);
   }
 };
 
@@ -53,151 +70,46 @@ int mat_space(SUNMatrix A, long* lrw, long* liw) {
   return 0;
 }
 
-// --- the linear solver --------------------------------------------------------------------------
+// --- the linear solvers -------------------------------------------------------------------------
 
-// LU with partial pivoting (PartialPivLU's pivoting rule) of the Schur complement, 8 x 8 to
-// 12 x 12 for two joints. Hand-written because Eigen's dynamic-size LU and triangular solves are
-// blocked for large matrices: at this size they spent ~40k instructions per factorisation and
-// ~2k per solve (callgrind), several times the arithmetic; the size depends on the controller, so
-// Eigen's fixed-size types do not apply.
-class SmallLu {
+// One factorisation of M and solves with it. setup returns 0 or the 1-based index of the first
+// zero or non-finite pivot.
+class Factorization {
  public:
-  void resize(int n) {
-    n_ = n;
-    a_.assign(static_cast<size_t>(n) * static_cast<size_t>(n), 0.0);
-    piv_.assign(static_cast<size_t>(n), 0);
-  }
-  double& at(int i, int j) { return a_[static_cast<size_t>(j * n_ + i)]; }
-  const double& at(int i, int j) const { return a_[static_cast<size_t>(j * n_ + i)]; }
+  virtual ~Factorization() = default;
+  virtual long setup(const MatContent& M) = 0;
+  virtual void solve(double* x, const double* b) = 0;
+};
 
-  /// Factorises the matrix held in at(·,·), in place. Returns 0, or the 1-based index of the first
-  /// zero or non-finite pivot.
-  long factor() {
-    for (int k = 0; k < n_; ++k) {
-      int p = k;
-      double best = std::abs(at(k, k));
-      for (int i = k + 1; i < n_; ++i)
-        if (std::abs(at(i, k)) > best) {
-          best = std::abs(at(i, k));
-          p = i;
-        }
-      piv_[static_cast<size_t>(k)] = p;
-      if (!(best > 0.0) || !std::isfinite(best)) return k + 1;
-      if (p != k)
-        for (int j = 0; j < n_; ++j) std::swap(at(k, j), at(p, j));
-      const double inv = 1.0 / at(k, k);
-      double* lk = &at(0, k);
-      for (int i = k + 1; i < n_; ++i) lk[i] *= inv;
-      for (int j = k + 1; j < n_; ++j) {
-        const double akj = at(k, j);
-        double* col = &at(0, j);
-        for (int i = k + 1; i < n_; ++i) col[i] -= lk[i] * akj;
-      }
-    }
-    for (int k = 0; k < n_; ++k)
-      if (!std::isfinite(at(k, k))) return k + 1;
+// The whole matrix with Eigen's LU (the reference path, and the one without gain filters).
+class DenseLu final : public Factorization {
+ public:
+  explicit DenseLu(int n) : full_(Eigen::MatrixXd::Zero(n, n)) {}
+  long setup(const MatContent& M) override {
+    const MatView v(M);
+    const int n = M.n;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) full_(i, j) = v(i, j);
+    lu_.compute(full_);
+    // PartialPivLU does not report singularity; a zero pivot shows on the diagonal of U.
+    const auto& lu = lu_.matrixLU();
+    for (Eigen::Index i = 0; i < lu.rows(); ++i)
+      if (!(std::abs(lu(i, i)) > 0.0) || !std::isfinite(lu(i, i))) return static_cast<long>(i) + 1;
     return 0;
   }
-  /// x := A⁻¹ x (x must not point into the factor).
-  void solve(double* __restrict x) const {
-    for (int k = 0; k < n_; ++k) {
-      const int p = piv_[static_cast<size_t>(k)];
-      if (p != k) std::swap(x[k], x[p]);
-    }
-    const double* __restrict a = a_.data();
-    for (int j = 0; j < n_; ++j) {
-      const double xj = x[j];
-      const double* __restrict col = a + j * n_;
-      for (int i = j + 1; i < n_; ++i) x[i] -= col[i] * xj;
-    }
-    for (int j = n_ - 1; j >= 0; --j) {
-      x[j] /= a[j * n_ + j];
-      const double xj = x[j];
-      const double* __restrict col = a + j * n_;
-      for (int i = 0; i < j; ++i) x[i] -= col[i] * xj;
-    }
+  void solve(double* x, const double* b) override {
+    const Eigen::Index n = full_.rows();
+    Eigen::Map<Eigen::VectorXd>(x, n) = lu_.solve(Eigen::Map<const Eigen::VectorXd>(b, n));
   }
 
  private:
-  int n_ = 0;
-  std::vector<double> a_;
-  std::vector<int> piv_;
+  Eigen::MatrixXd full_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
-
-struct LsContent {
-  int n = 0, split = 0;
-  std::vector<int> blocks;
-  long last_flag = 0;
-  // split = n: the whole matrix with Eigen's LU (the reference path).
-  Eigen::MatrixXd full;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  // split < n: the Schur complement.
-  std::vector<double> dinv;       // inverses of the M22 diagonal blocks, row-major
-  std::vector<int> dinv_offset;   // start of block k in dinv
-  std::vector<int> coupled_rows;  // rows of M12 with a nonzero entry
-  // W = M22⁻¹ M21 (nz x n1) by rows, sparse: a gain filter's rows depend on a few core states
-  // only (its y_E and x entries), so W has a handful of entries per row, not n1 (at m = 7,
-  // 196 x 42 dense against ~4 per row).
-  std::vector<int> w_start, w_col;
-  std::vector<double> w_val;
-  std::vector<int> block_cols;    // scratch: the nonzero core columns of one block's rows
-  std::vector<double> s_row;      // scratch: one coupled row of M12 W
-  Eigen::MatrixXd M12;            // the coupled rows of M12, |coupled_rows| x nz
-  SmallLu S;
-  std::vector<double> scratch;  // one block's worth, for apply_dinv
-};
-
-LsContent* ls(SUNLinearSolver S) { return static_cast<LsContent*>(S->content); }
-
-SUNLinearSolver_Type ls_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID ls_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-int ls_initialize(SUNLinearSolver) { return 0; }
-sunindextype ls_lastflag(SUNLinearSolver S) { return ls(S)->last_flag; }
-int ls_space(SUNLinearSolver S, long* lrw, long* liw) {
-  *lrw = static_cast<long>(ls(S)->n) * ls(S)->n;
-  *liw = ls(S)->n;
-  return 0;
-}
-int ls_free(SUNLinearSolver S) {
-  if (!S) return 0;
-  delete ls(S);
-  S->content = nullptr;
-  SUNLinSolFreeEmpty(S);
-  return 0;
-}
-
-// X (nz x cols, column-major, leading dimension ld) := M22⁻¹ X, block by block, in plain loops
-// for the same reason as SmallLu (the blocks are 1 x 1 to 3 x 3).
-void apply_dinv(LsContent& c, double* X, Eigen::Index ld, Eigen::Index cols) {
-  int off = 0;
-  double* tmp = c.scratch.data();
-  for (size_t k = 0; k < c.blocks.size(); ++k) {
-    const int b = c.blocks[k];
-    const double* d = c.dinv.data() + c.dinv_offset[k];
-    for (Eigen::Index j = 0; j < cols; ++j) {
-      double* x = X + j * ld + off;
-      if (b == 1) {
-        x[0] *= d[0];
-      } else if (b == 2) {
-        const double x0 = x[0], x1 = x[1];
-        x[0] = d[0] * x0 + d[1] * x1;
-        x[1] = d[2] * x0 + d[3] * x1;
-      } else {
-        for (int r = 0; r < b; ++r) {
-          double acc = 0.0;
-          for (int q = 0; q < b; ++q) acc += d[r * b + q] * x[q];
-          tmp[r] = acc;
-        }
-        for (int r = 0; r < b; ++r) x[r] = tmp[r];
-      }
-    }
-    off += b;
-  }
-}
 
 // Inverse of the b x b diagonal block of M at (at, at), row-major into d; false if singular.
 // Orders 1 and 2 (every paper filter) in closed form, larger ones by a full-pivoting LU.
-bool invert_block(const MatContent& M, int at, int b, double* d) {
+bool invert_block(const MatView& M, int at, int b, double* d) {
   if (b == 1) {
     const double m = M(at, at);
     d[0] = 1.0 / m;
@@ -224,120 +136,305 @@ bool invert_block(const MatContent& M, int at, int b, double* d) {
   return Di.allFinite();
 }
 
-// W = M22⁻¹ M21 by rows, storing per diagonal block only the union of its rows' nonzero core
-// columns (the entries left out are exact zeros of the dense product).
-void build_w(LsContent& c, const MatContent& M) {
-  const int n1 = c.split;
-  c.w_start.assign(1, 0);
-  c.w_col.clear();
-  c.w_val.clear();
-  int off = 0;
-  for (size_t k = 0; k < c.blocks.size(); ++k) {
-    const int b = c.blocks[k];
-    c.block_cols.clear();
-    for (int j = 0; j < n1; ++j)
-      for (int r = 0; r < b; ++r)
-        if (M(n1 + off + r, j) != 0.0) {
-          c.block_cols.push_back(j);
-          break;
-        }
-    const double* d = c.dinv.data() + c.dinv_offset[k];
-    for (int r = 0; r < b; ++r) {
-      for (int j : c.block_cols) {
+// X (nz entries) := M22⁻¹ X, block by block, in plain loops for the same reason as SmallLu (the
+// blocks are 1 x 1 to 3 x 3).
+void apply_dinv(const std::vector<int>& blocks, const std::vector<int>& dinv_offset,
+                const double* dinv, double* x, double* tmp) {
+  for (size_t k = 0; k < blocks.size(); ++k) {
+    const int b = blocks[k];
+    const double* d = dinv + dinv_offset[k];
+    if (b == 1) {
+      x[0] *= d[0];
+    } else if (b == 2) {
+      const double x0 = x[0], x1 = x[1];
+      x[0] = d[0] * x0 + d[1] * x1;
+      x[1] = d[2] * x0 + d[3] * x1;
+    } else {
+      for (int r = 0; r < b; ++r) {
         double acc = 0.0;
-        for (int q = 0; q < b; ++q) acc += d[r * b + q] * M(n1 + off + q, j);
-        c.w_col.push_back(j);
-        c.w_val.push_back(acc);
+        for (int q = 0; q < b; ++q) acc += d[r * b + q] * x[q];
+        tmp[r] = acc;
       }
-      c.w_start.push_back(static_cast<int>(c.w_col.size()));
+      for (int r = 0; r < b; ++r) x[r] = tmp[r];
     }
-    off += b;
+    x += b;
   }
+}
+
+// The Schur complement on the adaptive-gain filter block (see the header). Which core rows the
+// filters feed (M12) and which core columns each filter block reads (M21) is looked up only when
+// CVODE hands over a new Jacobian (about one setup in six), as the union of every nonzero seen
+// so far: an entry the union adds is an exact zero of the current matrix and changes no sum, so
+// the results are those of the current pattern. N1 > 0 fixes the core size at compile time.
+template <int N1>
+class SchurComplement final : public Factorization {
+ public:
+  SchurComplement(int n, int split, std::vector<int> blocks);
+  long setup(const MatContent& M) override;
+  void solve(double* x, const double* b) override;
+
+ private:
+  int core() const {
+    if constexpr (N1 > 0) return N1;
+    return n1_;
+  }
+  void update_pattern(const MatView& M);
+  void rebuild_lists();
+  long invert_blocks(const MatView& M);
+  void build_w(const MatView& M);
+  void build_s(const MatView& M);
+
+  int n_ = 0, n1_ = 0, nz_ = 0;
+  std::vector<int> blocks_;
+  std::vector<int> block_start_;  // first M22 row of block k
+  std::vector<int> row_block_;    // block of each M22 row
+  std::vector<double> dinv_;      // inverses of the M22 diagonal blocks, row-major
+  std::vector<int> dinv_offset_;  // start of block k in dinv_
+  unsigned long jacobian_id_ = 0;
+  std::vector<unsigned char> m21_seen_;  // blocks x n1: block k has read core column j
+  std::vector<unsigned char> m12_seen_;  // n1: core row r has had a filter entry
+  std::vector<int> coupled_rows_;        // the rows m12_seen_ marks, ascending
+  std::vector<int> block_cols_start_, block_cols_;  // per block, the core columns it reads
+  // W = M22⁻¹ M21 by rows, sparse: a gain filter's rows depend on a few core states only (its
+  // y_E and x entries), so W has a handful of entries per row, not n1 (at m = 7, 196 x 42 dense
+  // against ~4 per row).
+  std::vector<int> w_start_, w_col_;
+  std::vector<double> w_val_;
+  std::vector<double> m12_;    // the coupled rows of M12, row-major, |coupled_rows_| x nz
+  std::vector<double> s_row_;  // scratch: one coupled row of M12 W
+  std::vector<double> tmp_;    // scratch: one block's worth, for apply_dinv
+  detail::SmallLu<N1> S_;
+};
+
+template <int N1>
+SchurComplement<N1>::SchurComplement(int n, int split, std::vector<int> blocks)
+    : n_(n), n1_(split), nz_(n - split), blocks_(std::move(blocks)) {
+  int size = 0, maxb = 1, row = 0;
+  for (size_t k = 0; k < blocks_.size(); ++k) {
+    const int b = blocks_[k];
+    block_start_.push_back(row);
+    dinv_offset_.push_back(size);
+    size += b * b;
+    maxb = std::max(maxb, b);
+    for (int r = 0; r < b; ++r) row_block_.push_back(static_cast<int>(k));
+    row += b;
+  }
+  const size_t n1 = static_cast<size_t>(split), nz = static_cast<size_t>(nz_);
+  dinv_.assign(static_cast<size_t>(size), 0.0);
+  tmp_.assign(static_cast<size_t>(maxb), 0.0);
+  s_row_.assign(n1, 0.0);
+  m21_seen_.assign(blocks_.size() * n1, 0);
+  m12_seen_.assign(n1, 0);
+  m12_.assign(n1 * nz, 0.0);
+  // Capacity for the densest pattern, so that no setup allocates.
+  coupled_rows_.reserve(n1);
+  block_cols_start_.reserve(blocks_.size() + 1);
+  block_cols_.reserve(blocks_.size() * n1);
+  w_start_.reserve(nz + 1);
+  w_col_.reserve(nz * n1);
+  w_val_.reserve(nz * n1);
+  S_.resize(split);
+  rebuild_lists();
+}
+
+// Marks the nonzeros of M12 and M21 in J (M = scale·J + shift·I there: a zero of J is a zero of
+// M) and rebuilds the index lists if the union grew.
+template <int N1>
+void SchurComplement<N1>::update_pattern(const MatView& M) {
+  const int n1 = core(), nz = nz_;
+  const size_t n = static_cast<size_t>(n_);
+  bool grown = false;
+  for (int j = 0; j < n1; ++j) {
+    const double* col = M.J + static_cast<size_t>(j) * n + static_cast<size_t>(n1);
+    for (int i = 0; i < nz; ++i)
+      if (col[i] != 0.0) {
+        unsigned char& seen = m21_seen_[static_cast<size_t>(row_block_[static_cast<size_t>(i)] * n1 + j)];
+        grown = grown || !seen;
+        seen = 1;
+      }
+  }
+  for (int r = 0; r < n1; ++r) {
+    if (m12_seen_[static_cast<size_t>(r)]) continue;
+    for (int j = 0; j < nz; ++j)
+      if (M.J[static_cast<size_t>(n1 + j) * n + static_cast<size_t>(r)] != 0.0) {
+        m12_seen_[static_cast<size_t>(r)] = 1;
+        grown = true;
+        break;
+      }
+  }
+  if (grown) rebuild_lists();
+}
+
+template <int N1>
+void SchurComplement<N1>::rebuild_lists() {
+  const int n1 = core();
+  coupled_rows_.clear();
+  for (int r = 0; r < n1; ++r)
+    if (m12_seen_[static_cast<size_t>(r)]) coupled_rows_.push_back(r);
+  block_cols_start_.assign(1, 0);
+  block_cols_.clear();
+  w_start_.assign(1, 0);
+  w_col_.clear();
+  for (size_t k = 0; k < blocks_.size(); ++k) {
+    const size_t first = block_cols_.size();
+    for (int j = 0; j < n1; ++j)
+      if (m21_seen_[k * static_cast<size_t>(n1) + static_cast<size_t>(j)]) block_cols_.push_back(j);
+    block_cols_start_.push_back(static_cast<int>(block_cols_.size()));
+    for (int r = 0; r < blocks_[k]; ++r) {
+      w_col_.insert(w_col_.end(), block_cols_.begin() + static_cast<std::ptrdiff_t>(first),
+                    block_cols_.end());
+      w_start_.push_back(static_cast<int>(w_col_.size()));
+    }
+  }
+  w_val_.assign(w_col_.size(), 0.0);
+}
+
+template <int N1>
+long SchurComplement<N1>::invert_blocks(const MatView& M) {
+  const int n1 = core();
+  for (size_t k = 0; k < blocks_.size(); ++k) {
+    const int at = n1 + block_start_[k];
+    if (!invert_block(M, at, blocks_[k], dinv_.data() + dinv_offset_[k])) return at + 1;
+  }
+  return 0;
+}
+
+// W = M22⁻¹ M21 on the pattern, block by block.
+template <int N1>
+void SchurComplement<N1>::build_w(const MatView& M) {
+  const int n1 = core();
+  for (size_t k = 0; k < blocks_.size(); ++k) {
+    const int b = blocks_[k], row0 = n1 + block_start_[k];
+    const double* d = dinv_.data() + dinv_offset_[k];
+    const int* cols = block_cols_.data() + block_cols_start_[k];
+    const int ncols = block_cols_start_[k + 1] - block_cols_start_[k];
+    for (int r = 0; r < b; ++r) {
+      double* w = w_val_.data() + w_start_[static_cast<size_t>(block_start_[k] + r)];
+      for (int c = 0; c < ncols; ++c) {
+        double acc = 0.0;
+        for (int q = 0; q < b; ++q) acc += d[r * b + q] * M(row0 + q, cols[c]);
+        w[c] = acc;
+      }
+    }
+  }
+}
+
+// S = M11 − M12 W, where only the coupled rows of M11 change.
+template <int N1>
+void SchurComplement<N1>::build_s(const MatView& M) {
+  const int n1 = core(), nz = nz_;
+  const size_t nr = coupled_rows_.size();
+  for (size_t k = 0; k < nr; ++k) {
+    double* row = m12_.data() + k * static_cast<size_t>(nz);
+    for (int j = 0; j < nz; ++j) row[j] = M(coupled_rows_[k], n1 + j);
+  }
+  for (int j = 0; j < n1; ++j) {
+    double* col = S_.col(j);
+    for (int i = 0; i < n1; ++i) col[i] = M(i, j);
+  }
+  double* s = s_row_.data();
+  for (size_t k = 0; k < nr; ++k) {
+    std::fill(s, s + n1, 0.0);
+    const double* row = m12_.data() + k * static_cast<size_t>(nz);
+    for (int q = 0; q < nz; ++q) {
+      const double m = row[q];
+      if (m == 0.0) continue;
+      for (int e = w_start_[static_cast<size_t>(q)]; e < w_start_[static_cast<size_t>(q) + 1]; ++e)
+        s[w_col_[static_cast<size_t>(e)]] += m * w_val_[static_cast<size_t>(e)];
+    }
+    const int r = coupled_rows_[k];
+    for (int j = 0; j < n1; ++j) S_.at(r, j) -= s[j];
+  }
+}
+
+template <int N1>
+long SchurComplement<N1>::setup(const MatContent& content) {
+  const MatView M(content);
+  if (content.jacobian_id != jacobian_id_) {
+    update_pattern(M);
+    jacobian_id_ = content.jacobian_id;
+  }
+  if (const long bad = invert_blocks(M)) return bad;
+  build_w(M);
+  build_s(M);
+  return S_.factor();
+}
+
+// x2' = M22⁻¹ b2, x1 = S⁻¹ (b1 − M12 x2'), x2 = x2' − W x1.
+template <int N1>
+void SchurComplement<N1>::solve(double* x, const double* b) {
+  const int n1 = core(), nz = nz_;
+  if (x != b) std::copy(b, b + n_, x);
+  double* x1 = x;
+  double* x2 = x + n1;
+  apply_dinv(blocks_, dinv_offset_, dinv_.data(), x2, tmp_.data());
+  for (size_t k = 0; k < coupled_rows_.size(); ++k) {
+    const double* row = m12_.data() + k * static_cast<size_t>(nz);
+    double acc = 0.0;
+    for (int j = 0; j < nz; ++j) acc += row[j] * x2[j];
+    x1[coupled_rows_[k]] -= acc;
+  }
+  S_.solve(x1);
+  const int* start = w_start_.data();
+  const int* col = w_col_.data();
+  const double* val = w_val_.data();
+  for (int i = 0; i < nz; ++i) {
+    double xi = x2[i];
+    for (int e = start[i]; e < start[i + 1]; ++e) xi -= val[e] * x1[col[e]];
+    x2[i] = xi;
+  }
+}
+
+// The core sizes of the paper's two-joint loops (8, 10 and 12 states: arm, reference model and
+// 0, m or 2m error-filter states) get a compile-time size; other sizes the run-time one.
+std::unique_ptr<Factorization> make_factorization(int n, int split, std::vector<int> blocks,
+                                                  bool fixed_size) {
+  if (split >= n) return std::make_unique<DenseLu>(n);
+  if (fixed_size) {
+    switch (split) {
+      case 8: return std::make_unique<SchurComplement<8>>(n, split, std::move(blocks));
+      case 10: return std::make_unique<SchurComplement<10>>(n, split, std::move(blocks));
+      case 12: return std::make_unique<SchurComplement<12>>(n, split, std::move(blocks));
+      default: break;
+    }
+  }
+  return std::make_unique<SchurComplement<0>>(n, split, std::move(blocks));
+}
+
+struct LsContent {
+  int n = 0;
+  long last_flag = 0;
+  std::unique_ptr<Factorization> f;
+};
+
+LsContent* ls(SUNLinearSolver S) { return static_cast<LsContent*>(S->content); }
+
+SUNLinearSolver_Type ls_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID ls_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int ls_initialize(SUNLinearSolver) { return 0; }
+sunindextype ls_lastflag(SUNLinearSolver S) { return ls(S)->last_flag; }
+int ls_space(SUNLinearSolver S, long* lrw, long* liw) {
+  *lrw = static_cast<long>(ls(S)->n) * ls(S)->n;
+  *liw = ls(S)->n;
+  return 0;
+}
+int ls_free(SUNLinearSolver S) {
+  if (!S) return 0;
+  delete ls(S);
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return 0;
 }
 
 // CVODE treats a positive return from setup as recoverable (it retries with a smaller step).
 int ls_setup(SUNLinearSolver LS, SUNMatrix A) {
   LsContent& c = *ls(LS);
-  const MatContent& M = *mat(A);
-  if (c.split >= c.n) {
-    for (int j = 0; j < c.n; ++j)
-      for (int i = 0; i < c.n; ++i) c.full(i, j) = M(i, j);
-    c.lu.compute(c.full);
-    // PartialPivLU does not report singularity; a zero pivot shows on the diagonal of U.
-    const auto& lu = c.lu.matrixLU();
-    for (Eigen::Index i = 0; i < lu.rows(); ++i)
-      if (!(std::abs(lu(i, i)) > 0.0) || !std::isfinite(lu(i, i))) {
-        c.last_flag = static_cast<long>(i) + 1;
-        return 1;
-      }
-    c.last_flag = 0;
-    return 0;
-  }
-  const int n1 = c.split, nz = c.n - c.split;
-  int off = 0;
-  for (size_t k = 0; k < c.blocks.size(); ++k) {
-    if (!invert_block(M, n1 + off, c.blocks[k], c.dinv.data() + c.dinv_offset[k])) {
-      c.last_flag = n1 + off + 1;
-      return 1;
-    }
-    off += c.blocks[k];
-  }
-  build_w(c, M);
-  c.coupled_rows.clear();
-  for (int r = 0; r < n1; ++r)
-    for (int j = 0; j < nz; ++j)
-      if (M(r, n1 + j) != 0.0) {
-        c.coupled_rows.push_back(r);
-        break;
-      }
-  const int nr = static_cast<int>(c.coupled_rows.size());
-  for (int k = 0; k < nr; ++k)
-    for (int j = 0; j < nz; ++j) c.M12(k, j) = M(c.coupled_rows[static_cast<size_t>(k)], n1 + j);
-  // S = M11 − M12 W, where only the coupled rows of M11 change.
-  for (int j = 0; j < n1; ++j)
-    for (int i = 0; i < n1; ++i) c.S.at(i, j) = M(i, j);
-  for (int k = 0; k < nr; ++k) {
-    std::fill(c.s_row.begin(), c.s_row.end(), 0.0);
-    for (int q = 0; q < nz; ++q) {
-      const double m = c.M12(k, q);
-      if (m == 0.0) continue;
-      for (int e = c.w_start[static_cast<size_t>(q)]; e < c.w_start[static_cast<size_t>(q) + 1]; ++e)
-        c.s_row[static_cast<size_t>(c.w_col[static_cast<size_t>(e)])] +=
-            m * c.w_val[static_cast<size_t>(e)];
-    }
-    const int r = c.coupled_rows[static_cast<size_t>(k)];
-    for (int j = 0; j < n1; ++j) c.S.at(r, j) -= c.s_row[static_cast<size_t>(j)];
-  }
-  c.last_flag = c.S.factor();
+  c.last_flag = c.f->setup(*mat(A));
   return c.last_flag == 0 ? 0 : 1;
 }
 
 int ls_solve(SUNLinearSolver LS, SUNMatrix, N_Vector x, N_Vector b, double) {
-  LsContent& c = *ls(LS);
-  double* xv = N_VGetArrayPointer(x);
-  const double* bv = N_VGetArrayPointer(b);
-  if (c.split >= c.n) {
-    Eigen::Map<Eigen::VectorXd>(xv, c.n) = c.lu.solve(Eigen::Map<const Eigen::VectorXd>(bv, c.n));
-    return 0;
-  }
-  // x2' = M22⁻¹ b2, x1 = S⁻¹ (b1 − M12 x2'), x2 = x2' − W x1.
-  const int n1 = c.split, nz = c.n - c.split;
-  double* x1 = xv;
-  double* x2 = xv + n1;
-  for (int i = 0; i < c.n; ++i) xv[i] = bv[i];
-  apply_dinv(c, x2, nz, 1);
-  for (size_t k = 0; k < c.coupled_rows.size(); ++k) {
-    double acc = 0.0;
-    for (int j = 0; j < nz; ++j) acc += c.M12(static_cast<Eigen::Index>(k), j) * x2[j];
-    x1[c.coupled_rows[k]] -= acc;
-  }
-  c.S.solve(x1);
-  for (int i = 0; i < nz; ++i) {
-    double xi = x2[i];
-    for (int e = c.w_start[static_cast<size_t>(i)]; e < c.w_start[static_cast<size_t>(i) + 1]; ++e)
-      xi -= c.w_val[static_cast<size_t>(e)] * x1[c.w_col[static_cast<size_t>(e)]];
-    x2[i] = xi;
-  }
+  ls(LS)->f->solve(N_VGetArrayPointer(x), N_VGetArrayPointer(b));
   return 0;
 }
 
@@ -346,8 +443,8 @@ int ls_solve(SUNLinearSolver LS, SUNMatrix, N_Vector x, N_Vector b, double) {
 SUNMatrix make_eigen_matrix(int n, SUNContext ctx) {
   SUNMatrix A = SUNMatNewEmpty(ctx);
   if (!A) return nullptr;
-  A->content =
-      new MatContent{n, std::make_shared<Eigen::MatrixXd>(Eigen::MatrixXd::Zero(n, n)), 1.0, 0.0};
+  A->content = new MatContent{
+      n, std::make_shared<Eigen::MatrixXd>(Eigen::MatrixXd::Zero(n, n)), 1.0, 0.0, 0};
   A->ops->getid = mat_id;
   A->ops->clone = mat_clone;
   A->ops->destroy = mat_destroy;
@@ -363,36 +460,26 @@ double* eigen_matrix_jacobian_storage(SUNMatrix A) {
   if (m.J.use_count() > 1) m.J = std::make_shared<Eigen::MatrixXd>(m.n, m.n);
   m.scale = 1.0;
   m.shift = 0.0;
+  m.jacobian_id = g_next_jacobian_id.fetch_add(1, std::memory_order_relaxed);
   return m.J->data();
 }
 
 SUNLinearSolver make_eigen_linear_solver(int n, int split, std::vector<int> blocks,
-                                         SUNContext ctx) {
+                                         SUNContext ctx, bool fixed_size) {
+  if (n < 1 || split < 1) return nullptr;
+  if (split < n) {
+    int sum = 0;
+    for (int b : blocks) {
+      if (b < 1) return nullptr;
+      sum += b;
+    }
+    if (sum != n - split) return nullptr;
+  }
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
   if (!S) return nullptr;
   auto* c = new LsContent;
   c->n = n;
-  c->split = split;
-  c->blocks = std::move(blocks);
-  if (split >= n) {
-    c->full = Eigen::MatrixXd::Zero(n, n);
-  } else {
-    const int nz = n - split;
-    int size = 0, maxb = 1;
-    for (int b : c->blocks) {
-      c->dinv_offset.push_back(size);
-      size += b * b;
-      maxb = std::max(maxb, b);
-    }
-    c->dinv.assign(static_cast<size_t>(size), 0.0);
-    c->scratch.assign(static_cast<size_t>(maxb), 0.0);
-    c->w_start.reserve(static_cast<size_t>(nz) + 1);
-    c->block_cols.reserve(static_cast<size_t>(split));
-    c->s_row.assign(static_cast<size_t>(split), 0.0);
-    c->M12 = Eigen::MatrixXd::Zero(split, nz);
-    c->coupled_rows.reserve(static_cast<size_t>(split));
-    c->S.resize(split);
-  }
+  c->f = make_factorization(n, split, std::move(blocks), fixed_size);
   S->content = c;
   S->ops->gettype = ls_type;
   S->ops->getid = ls_id;

@@ -22,12 +22,16 @@ namespace ermcsi {
 
 /// A SUNMatrix (SUNMATRIX_CUSTOM) holding an n x n matrix as scale·J + shift·I.
 SUNMatrix make_eigen_matrix(int n, SUNContext ctx);
-/// Column-major storage of J for a Jacobian routine to fill completely; resets the matrix to
-/// M = J (scale 1, shift 0).
+/// Column-major storage of J for a Jacobian routine to fill completely, before the next setup;
+/// resets the matrix to M = J (scale 1, shift 0). Each call marks J as new, which is when the
+/// Schur solver re-examines its sparsity.
 double* eigen_matrix_jacobian_storage(SUNMatrix A);
 
 /// split = n: plain LU. split < n: Schur complement; `blocks` are the sizes of the diagonal
-/// blocks of M22 in order (summing to n − split).
-SUNLinearSolver make_eigen_linear_solver(int n, int split, std::vector<int> blocks, SUNContext ctx);
+/// blocks of M22 in order (summing to n − split, each >= 1; otherwise nullptr). fixed_size: the
+/// core sizes of the two-joint paper loops (8, 10, 12) use compile-time sized kernels (the same
+/// arithmetic: false is the run-time sized path, for tests that compare the two).
+SUNLinearSolver make_eigen_linear_solver(int n, int split, std::vector<int> blocks, SUNContext ctx,
+                                         bool fixed_size = true);
 
 }  // namespace ermcsi
