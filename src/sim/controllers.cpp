@@ -150,7 +150,7 @@ class GainController final : public Controller {
                 double* c_dot) const override {
     VecS xpe(mn_), y(m_);
     for (int k = 0; k < mn_; ++k) xpe(k) = s.x_bar[k] - s.x_meas[k];
-    y.noalias() = CE_ * xpe;
+    output_error(xpe.data(), y.data());
     for (int i = 0; i < m_; ++i) u[i] = 0.0;
     for (const GainBlock& b : blocks_) {
       const double* sv = source(b.source, s, c, xpe.data());
@@ -277,6 +277,17 @@ class GainController final : public Controller {
           }
         }
       }
+  }
+
+  // y_E = C_E x_PE (eq. (8)). In a plain loop because Eigen's general matrix-vector product
+  // cost ~300 instructions per RHS call at m = 2 for 8 products; the sum runs over k from 0 as
+  // in Eigen's column-major kernel, so the values are the same.
+  void output_error(const double* xpe, double* y) const {
+    for (int i = 0; i < m_; ++i) {
+      double acc = 0.0;
+      for (int k = 0; k < mn_; ++k) acc += CE_(i, k) * xpe[k];
+      y[i] = acc;
+    }
   }
 
   const double* source(Source src, const ControllerSignals& s, const double* c,
