@@ -136,28 +136,38 @@ bool invert_block(const MatView& M, int at, int b, double* d) {
   return Di.allFinite();
 }
 
-// X (nz entries) := M22⁻¹ X, block by block, in plain loops for the same reason as SmallLu (the
-// blocks are 1 x 1 to 3 x 3).
-void apply_dinv(const std::vector<int>& blocks, const std::vector<int>& dinv_offset,
-                const double* dinv, double* x, double* tmp) {
-  for (size_t k = 0; k < blocks.size(); ++k) {
-    const int b = blocks[k];
-    const double* d = dinv + dinv_offset[k];
+// A run of consecutive M22 diagonal blocks of one size (the paper's filters come as 2m·mn
+// first-order blocks, then as many second-order ones).
+struct BlockRun {
+  int size = 0, count = 0;
+  int dinv_offset = 0;  // start of the run's first inverse in dinv
+};
+
+// x (nz entries) := M22⁻¹ x, run by run, in plain loops for the same reason as SmallLu (the
+// blocks are 1 x 1 to 3 x 3); a run of 1 x 1 blocks is one element-wise product.
+void apply_dinv(const std::vector<BlockRun>& runs, const double* dinv, double* x, double* tmp) {
+  for (const BlockRun& run : runs) {
+    const double* d = dinv + run.dinv_offset;
+    const int b = run.size;
     if (b == 1) {
-      x[0] *= d[0];
+      for (int i = 0; i < run.count; ++i) x[i] *= d[i];
+      x += run.count;
     } else if (b == 2) {
-      const double x0 = x[0], x1 = x[1];
-      x[0] = d[0] * x0 + d[1] * x1;
-      x[1] = d[2] * x0 + d[3] * x1;
-    } else {
-      for (int r = 0; r < b; ++r) {
-        double acc = 0.0;
-        for (int q = 0; q < b; ++q) acc += d[r * b + q] * x[q];
-        tmp[r] = acc;
+      for (int i = 0; i < run.count; ++i, x += 2, d += 4) {
+        const double x0 = x[0], x1 = x[1];
+        x[0] = d[0] * x0 + d[1] * x1;
+        x[1] = d[2] * x0 + d[3] * x1;
       }
-      for (int r = 0; r < b; ++r) x[r] = tmp[r];
+    } else {
+      for (int i = 0; i < run.count; ++i, x += b, d += b * b) {
+        for (int r = 0; r < b; ++r) {
+          double acc = 0.0;
+          for (int q = 0; q < b; ++q) acc += d[r * b + q] * x[q];
+          tmp[r] = acc;
+        }
+        for (int r = 0; r < b; ++r) x[r] = tmp[r];
+      }
     }
-    x += b;
   }
 }
 
@@ -190,6 +200,7 @@ class SchurComplement final : public Factorization {
   std::vector<int> row_block_;    // block of each M22 row
   std::vector<double> dinv_;      // inverses of the M22 diagonal blocks, row-major
   std::vector<int> dinv_offset_;  // start of block k in dinv_
+  std::vector<BlockRun> runs_;    // the blocks as runs of one size
   unsigned long jacobian_id_ = 0;
   std::vector<unsigned char> m21_seen_;  // blocks x n1: block k has read core column j
   std::vector<unsigned char> m12_seen_;  // n1: core row r has had a filter entry
@@ -218,6 +229,8 @@ SchurComplement<N1>::SchurComplement(int n, int split, std::vector<int> blocks)
     maxb = std::max(maxb, b);
     for (int r = 0; r < b; ++r) row_block_.push_back(static_cast<int>(k));
     row += b;
+    if (runs_.empty() || runs_.back().size != b) runs_.push_back({b, 0, dinv_offset_.back()});
+    ++runs_.back().count;
   }
   const size_t n1 = static_cast<size_t>(split), nz = static_cast<size_t>(nz_);
   dinv_.assign(static_cast<size_t>(size), 0.0);
@@ -367,7 +380,7 @@ void SchurComplement<N1>::solve(double* x, const double* b) {
   if (x != b) std::copy(b, b + n_, x);
   double* x1 = x;
   double* x2 = x + n1;
-  apply_dinv(blocks_, dinv_offset_, dinv_.data(), x2, tmp_.data());
+  apply_dinv(runs_, dinv_.data(), x2, tmp_.data());
   for (size_t k = 0; k < coupled_rows_.size(); ++k) {
     const double* row = m12_.data() + k * static_cast<size_t>(nz);
     double acc = 0.0;

@@ -16,6 +16,14 @@
 #include <utility>
 #include <vector>
 
+// Full unrolling of the triangular solves at a compile-time size: a straight line of 2·N²/2
+// multiply-subtracts instead of N short loops with their vectorisation prologues.
+#if defined(__GNUC__) && !defined(__clang__)
+#define ERMCSI_SMALL_LU_UNROLL _Pragma("GCC unroll 16")
+#else
+#define ERMCSI_SMALL_LU_UNROLL
+#endif
+
 namespace ermcsi::detail {
 
 template <int N>
@@ -80,15 +88,19 @@ class SmallLu {
       if (p != k) std::swap(x[k], x[p]);
     }
     const double* __restrict a = a_.data();
+    ERMCSI_SMALL_LU_UNROLL
     for (int j = 0; j < n; ++j) {
       const double xj = x[j];
       const double* __restrict cj = a + j * n;
+      ERMCSI_SMALL_LU_UNROLL
       for (int i = j + 1; i < n; ++i) x[i] -= cj[i] * xj;
     }
+    ERMCSI_SMALL_LU_UNROLL
     for (int j = n - 1; j >= 0; --j) {
       x[j] /= a[j * n + j];
       const double xj = x[j];
       const double* __restrict cj = a + j * n;
+      ERMCSI_SMALL_LU_UNROLL
       for (int i = 0; i < j; ++i) x[i] -= cj[i] * xj;
     }
   }
