@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 #include "sim/small_lu.h"
@@ -190,6 +191,8 @@ class SchurComplement final : public Factorization {
   }
   void update_pattern(const MatView& M);
   void rebuild_lists();
+  void rebuild_pairs();
+  void subtract_w(const double* x1, double* x2) const;
   long invert_blocks(const MatView& M);
   void build_w(const MatView& M);
   void build_s(const MatView& M);
@@ -202,15 +205,20 @@ class SchurComplement final : public Factorization {
   std::vector<int> dinv_offset_;  // start of block k in dinv_
   std::vector<BlockRun> runs_;    // the blocks as runs of one size
   unsigned long jacobian_id_ = 0;
-  std::vector<unsigned char> m21_seen_;  // blocks x n1: block k has read core column j
-  std::vector<unsigned char> m12_seen_;  // n1: core row r has had a filter entry
-  std::vector<int> coupled_rows_;        // the rows m12_seen_ marks, ascending
+  std::vector<unsigned char> m21_seen_;             // blocks x n1: block k has read core column j
+  std::vector<unsigned char> m12_seen_;             // n1: core row r has had a filter entry
+  std::vector<int> coupled_rows_;                   // the rows m12_seen_ marks, ascending
   std::vector<int> block_cols_start_, block_cols_;  // per block, the core columns it reads
   // W = M22⁻¹ M21 by rows, sparse: a gain filter's rows depend on a few core states only (its
   // y_E and x entries), so W has a handful of entries per row, not n1 (at m = 7, 196 x 42 dense
   // against ~4 per row).
   std::vector<int> w_start_, w_col_;
   std::vector<double> w_val_;
+  // The same W for the solve, two rows at a time (rows 2p and 2p + 1 over the union of their
+  // columns, a column one row lacks padded with an exact zero), interleaved: one product gives
+  // both rows. pair_src_ is the w_val_ entry of each value, or -1 for padding.
+  std::vector<int> pair_start_, pair_col_, pair_src_;
+  std::vector<double> pair_val_;
   std::vector<double> m12_;    // the coupled rows of M12, row-major, |coupled_rows_| x nz
   std::vector<double> s_row_;  // scratch: one coupled row of M12 W
   std::vector<double> tmp_;    // scratch: one block's worth, for apply_dinv
@@ -246,6 +254,10 @@ SchurComplement<N1>::SchurComplement(int n, int split, std::vector<int> blocks)
   w_start_.reserve(nz + 1);
   w_col_.reserve(nz * n1);
   w_val_.reserve(nz * n1);
+  pair_start_.reserve(nz / 2 + 1);
+  pair_col_.reserve(nz * n1);
+  pair_src_.reserve(2 * nz * n1);
+  pair_val_.reserve(2 * nz * n1);
   S_.resize(split);
   rebuild_lists();
 }
@@ -261,7 +273,8 @@ void SchurComplement<N1>::update_pattern(const MatView& M) {
     const double* col = M.J + static_cast<size_t>(j) * n + static_cast<size_t>(n1);
     for (int i = 0; i < nz; ++i)
       if (col[i] != 0.0) {
-        unsigned char& seen = m21_seen_[static_cast<size_t>(row_block_[static_cast<size_t>(i)] * n1 + j)];
+        unsigned char& seen =
+            m21_seen_[static_cast<size_t>(row_block_[static_cast<size_t>(i)] * n1 + j)];
         grown = grown || !seen;
         seen = 1;
       }
@@ -300,6 +313,29 @@ void SchurComplement<N1>::rebuild_lists() {
     }
   }
   w_val_.assign(w_col_.size(), 0.0);
+  rebuild_pairs();
+}
+
+// Merges the column lists of rows 2p and 2p + 1 of W (both ascending) into pair p.
+template <int N1>
+void SchurComplement<N1>::rebuild_pairs() {
+  pair_start_.assign(1, 0);
+  pair_col_.clear();
+  pair_src_.clear();
+  for (int p = 0; p < nz_ / 2; ++p) {
+    int e0 = w_start_[static_cast<size_t>(2 * p)], e1 = w_start_[static_cast<size_t>(2 * p + 1)];
+    const int end0 = e1, end1 = w_start_[static_cast<size_t>(2 * p + 2)];
+    while (e0 < end0 || e1 < end1) {
+      const int c0 = e0 < end0 ? w_col_[static_cast<size_t>(e0)] : n_;
+      const int c1 = e1 < end1 ? w_col_[static_cast<size_t>(e1)] : n_;
+      const int c = std::min(c0, c1);
+      pair_col_.push_back(c);
+      pair_src_.push_back(c0 == c ? e0++ : -1);
+      pair_src_.push_back(c1 == c ? e1++ : -1);
+    }
+    pair_start_.push_back(static_cast<int>(pair_col_.size()));
+  }
+  pair_val_.assign(pair_src_.size(), 0.0);
 }
 
 template <int N1>
@@ -369,6 +405,8 @@ long SchurComplement<N1>::setup(const MatContent& content) {
   }
   if (const long bad = invert_blocks(M)) return bad;
   build_w(M);
+  for (size_t e = 0; e < pair_src_.size(); ++e)
+    pair_val_[e] = pair_src_[e] >= 0 ? w_val_[static_cast<size_t>(pair_src_[e])] : 0.0;
   build_s(M);
   return S_.factor();
 }
@@ -388,12 +426,44 @@ void SchurComplement<N1>::solve(double* x, const double* b) {
     x1[coupled_rows_[k]] -= acc;
   }
   S_.solve(x1);
-  const int* start = w_start_.data();
-  const int* col = w_col_.data();
-  const double* val = w_val_.data();
-  for (int i = 0; i < nz; ++i) {
+  subtract_w(x1, x2);
+}
+
+// x2 −= W x1. Each row's products are subtracted in ascending column order in both forms (the
+// padding subtracts exact zeros), so pairs and single rows give the same values.
+template <int N1>
+void SchurComplement<N1>::subtract_w(const double* x1, double* x2) const {
+  const int* col = pair_col_.data();
+  const double* val = pair_val_.data();
+  for (int p = 0; p < nz_ / 2; ++p) {
+    const int begin = pair_start_[static_cast<size_t>(p)],
+              end = pair_start_[static_cast<size_t>(p) + 1];
+#if defined(__GNUC__)
+    using Pair = double __attribute__((vector_size(16)));
+    Pair acc = {x2[2 * p], x2[2 * p + 1]};
+    for (int e = begin; e < end; ++e) {
+      Pair w;
+      std::memcpy(&w, val + 2 * e, sizeof w);
+      acc -= w * x1[col[e]];
+    }
+    x2[2 * p] = acc[0];
+    x2[2 * p + 1] = acc[1];
+#else
+    double a0 = x2[2 * p], a1 = x2[2 * p + 1];
+    for (int e = begin; e < end; ++e) {
+      const double xc = x1[col[e]];
+      a0 -= val[2 * e] * xc;
+      a1 -= val[2 * e + 1] * xc;
+    }
+    x2[2 * p] = a0;
+    x2[2 * p + 1] = a1;
+#endif
+  }
+  if (nz_ % 2 == 1) {  // the last row alone
+    const int i = nz_ - 1;
     double xi = x2[i];
-    for (int e = start[i]; e < start[i + 1]; ++e) xi -= val[e] * x1[col[e]];
+    for (int e = w_start_[static_cast<size_t>(i)]; e < w_start_[static_cast<size_t>(i) + 1]; ++e)
+      xi -= w_val_[static_cast<size_t>(e)] * x1[w_col_[static_cast<size_t>(e)]];
     x2[i] = xi;
   }
 }
@@ -405,10 +475,14 @@ std::unique_ptr<Factorization> make_factorization(int n, int split, std::vector<
   if (split >= n) return std::make_unique<DenseLu>(n);
   if (fixed_size) {
     switch (split) {
-      case 8: return std::make_unique<SchurComplement<8>>(n, split, std::move(blocks));
-      case 10: return std::make_unique<SchurComplement<10>>(n, split, std::move(blocks));
-      case 12: return std::make_unique<SchurComplement<12>>(n, split, std::move(blocks));
-      default: break;
+      case 8:
+        return std::make_unique<SchurComplement<8>>(n, split, std::move(blocks));
+      case 10:
+        return std::make_unique<SchurComplement<10>>(n, split, std::move(blocks));
+      case 12:
+        return std::make_unique<SchurComplement<12>>(n, split, std::move(blocks));
+      default:
+        break;
     }
   }
   return std::make_unique<SchurComplement<0>>(n, split, std::move(blocks));
@@ -456,8 +530,8 @@ int ls_solve(SUNLinearSolver LS, SUNMatrix, N_Vector x, N_Vector b, double) {
 SUNMatrix make_eigen_matrix(int n, SUNContext ctx) {
   SUNMatrix A = SUNMatNewEmpty(ctx);
   if (!A) return nullptr;
-  A->content = new MatContent{
-      n, std::make_shared<Eigen::MatrixXd>(Eigen::MatrixXd::Zero(n, n)), 1.0, 0.0, 0};
+  A->content = new MatContent{n, std::make_shared<Eigen::MatrixXd>(Eigen::MatrixXd::Zero(n, n)),
+                              1.0, 0.0, 0};
   A->ops->getid = mat_id;
   A->ops->clone = mat_clone;
   A->ops->destroy = mat_destroy;
@@ -477,8 +551,8 @@ double* eigen_matrix_jacobian_storage(SUNMatrix A) {
   return m.J->data();
 }
 
-SUNLinearSolver make_eigen_linear_solver(int n, int split, std::vector<int> blocks,
-                                         SUNContext ctx, bool fixed_size) {
+SUNLinearSolver make_eigen_linear_solver(int n, int split, std::vector<int> blocks, SUNContext ctx,
+                                         bool fixed_size) {
   if (n < 1 || split < 1) return nullptr;
   if (split < n) {
     int sum = 0;

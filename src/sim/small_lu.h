@@ -108,7 +108,8 @@ class SmallLu {
  private:
   using Values = std::conditional_t<kFixed, std::array<double, static_cast<size_t>(N) * N>,
                                     std::vector<double>>;
-  using Pivots = std::conditional_t<kFixed, std::array<int, static_cast<size_t>(N)>, std::vector<int>>;
+  using Pivots =
+      std::conditional_t<kFixed, std::array<int, static_cast<size_t>(N)>, std::vector<int>>;
   int n_ = N;
   Values a_{};
   Pivots piv_{};

@@ -176,8 +176,9 @@ Eigen::VectorXd solve_with(SUNLinearSolver LS, SUNMatrix A, double gamma,
 
 }  // namespace
 
-TEST_CASE("Schur solver on the paper loops' structure: fixed and run-time sizes against the dense LU",
-          "[sim][linear-solver]") {
+TEST_CASE(
+    "Schur solver on the paper loops' structure: fixed and run-time sizes against the dense LU",
+    "[sim][linear-solver]") {
   Fixture f;
   // Core sizes 8, 10, 12 take the compile-time path, 7 only the run-time one; the type-2 filter
   // layout (2m·mn first-order and as many second-order blocks) for two joints.
