@@ -1,4 +1,5 @@
 // Writing MAT-files (mat_file.h) through libmatio, atomically like every other output.
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -48,6 +49,27 @@ Expected<std::string> make_temp(const std::string& stem) {
     return io_error(fmt::format("{}: cannot create temporary file ({})", stem, std::strerror(errno)));
   ::close(fd);
   return std::string(name.data());
+}
+
+// Makes the closed temporary file readable by others (mkstemp creates 0600; outputs are meant to
+// be shared) and flushes it to disk before it is renamed over its target, as AtomicFileWriter
+// does: without the fsync a crash shortly after the rename can leave an empty or partial file
+// under the final name. matio has closed its handle, so the file is reopened (fsync on a
+// read-only descriptor flushes the file's data all the same).
+Status share_and_sync(const std::string& path, const std::string& tmp) {
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    return io_error(fmt::format("{}: cannot reopen the temporary file ({})", path,
+                                std::strerror(errno)));
+  ::fchmod(fd, 0644);
+  if (::fsync(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::close(fd);
+    return io_error(fmt::format("{}: flush failed ({})", path, reason));
+  }
+  if (::close(fd) != 0)
+    return io_error(fmt::format("{}: flush failed ({})", path, std::strerror(errno)));
+  return Status::Ok();
 }
 
 Status check_variables(const std::string& path, const std::vector<MatVariable>& variables) {
@@ -153,7 +175,7 @@ Status write_mat_file(const std::string& path, const std::vector<MatVariable>& v
     if (Mat_Close(mat.release()) != 0)
       return io_error(fmt::format("{}: cannot finish the MAT-file", path));
   }
-  ::chmod(tmp->c_str(), 0644);  // mkstemp creates 0600; outputs are meant to be shared
+  ERMCSI_RETURN_IF_ERROR(share_and_sync(path, *tmp));
   if (std::rename(tmp->c_str(), path.c_str()) != 0)
     return io_error(fmt::format("{}: rename failed ({})", path, std::strerror(errno)));
   guard.release();
