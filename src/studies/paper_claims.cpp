@@ -404,8 +404,8 @@ ClaimVerdict judge_fig9_windup(ControllerKind kind, const SimulationResult* z,
                        : "a positive ε 0 slope with an integrator ratio above 2",
       suppressed ? fmt::format("an ε 0.1 slope of {} /s or more", num(0.3 * sz))
                  : fmt::format("an ε 0.1 slope below {} /s", num(0.3 * sz)));
-  c.numbers = {{"slope_eps0", sz, "1/s"},
-               {"slope_eps01", se, "1/s"},
+  c.numbers = {{"slope_eps0", sz, "‖K_F‖_F/s"},
+               {"slope_eps01", se, "‖K_F‖_F/s"},
                {"kf_final_eps0", mz.kf_norm_final, ""},
                {"kf_final_eps01", me.kf_norm_final, ""},
                {"kf_integrator_eps0", mz.kf_integrator_norm_final, ""},

@@ -23,7 +23,7 @@ constexpr KindName kKinds[] = {
     {RequirementKind::kSink, "sink", "rad"},
     {RequirementKind::kPeakTorque, "peak_torque", "N m"},
     {RequirementKind::kSaturatedFraction, "saturated_fraction", ""},
-    {RequirementKind::kWindup, "windup", "1/s"},
+    {RequirementKind::kWindup, "windup", "‖K_F‖_F/s"},
     {RequirementKind::kMaxError, "max_error", "rad"},
     {RequirementKind::kOvershoot, "overshoot", "%"},
     {RequirementKind::kSettlingTime, "settling_time", "s"},

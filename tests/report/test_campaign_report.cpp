@@ -60,6 +60,11 @@ TEST_CASE("campaign JSON: outcomes, worst sample, Wilson probabilities, no wall 
   CHECK(t1["requirements"][0]["probability"]["lower"].get<double>() == w.lower);
   // PID has no gain metrics; the paired difference pid − type1 of iae is 0.05 (i + 1) > 0.
   CHECK_FALSE(j["controllers"][1]["metrics"].contains("kf_norm_max"));
+  // Units: K_F's entries mix N m/(rad s) and N m/rad (eq. (9)), so its norm's slope is in
+  // ‖K_F‖_F per second, not 1/s (a dimensionless gain's rate); the iae keeps its SI unit.
+  CHECK(t1["metrics"]["kf_norm_slope"]["unit"] == "‖K_F‖_F/s");
+  CHECK(t1["metrics"]["kf_norm_max"]["unit"] == "");
+  CHECK(t1["metrics"]["iae"]["unit"] == "rad s");
   CHECK(j["differences"][0]["metric"] == "iae");
   CHECK(j["differences"][0]["probability_better"]["value"] == 0.0);
 }
@@ -105,6 +110,7 @@ TEST_CASE("campaign Markdown: units beside every metric, pinned settling times a
   const std::string& md = files.back().content;
   CHECK(md.find("| iae (rad s) |") != std::string::npos);
   CHECK(md.find("| ise (rad² s) |") != std::string::npos);
+  CHECK(md.find("| kf_norm_slope (‖K_F‖_F per s) |") != std::string::npos);
   CHECK(md.find("| saturated_fraction (fraction of the run) |") != std::string::npos);
   CHECK(md.find("| iae <= 0.5 rad s |") != std::string::npos);
   CHECK(md.find("| saturated_fraction <= 0.9 |") != std::string::npos);

@@ -43,7 +43,7 @@ SimulationResult sink_run(double early, double late) {
   return r;
 }
 
-// A wind-up run: ‖K_F‖ slope over the last third (1/s), final ‖K_F‖, final integrator part.
+// A wind-up run: ‖K_F‖ slope over the last third (‖K_F‖_F/s), final ‖K_F‖, final integrator part.
 SimulationResult gain_run(double slope, double kf, double integrator) {
   SimulationResult r = run();
   r.metrics.has_gains = true;

@@ -349,3 +349,16 @@ TEST_CASE("the main controller and the PID baseline tuned at once give the bits 
   CHECK(a.main.tuned_cost == b.main.tuned_cost);
   CHECK(a.pid->tuned_cost == b.pid->tuned_cost);
 }
+
+TEST_CASE("requirement descriptions carry the metric's unit, the wind-up slope's is ||K_F||_F/s") {
+  // K_F's entries mix N m/(rad s) and N m/rad (eq. (9)): the slope of its norm has no SI unit
+  // and is written per second of the norm, never "1/s" as if the gain were dimensionless.
+  Requirement windup;
+  windup.kind = RequirementKind::kWindup;
+  windup.bound = 0.01;
+  CHECK(windup.describe() == "windup <= 0.01 ‖K_F‖_F/s");
+  Requirement sink;
+  sink.bound = 0.2;
+  CHECK(sink.describe() == "sink <= 0.2 rad");
+  CHECK(requirement_unit(RequirementKind::kSaturatedFraction).empty());
+}

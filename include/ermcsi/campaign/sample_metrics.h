@@ -15,7 +15,7 @@ namespace ermcsi {
 /// In order: iae, ise, itae (Σ_i, rad s, rad² s, rad s²), max_abs_error (max_i, rad),
 /// max_sink_theta1 (rad), peak_commanded_torque, peak_applied_torque (max_i, N m),
 /// saturated_fraction (max_i, [0, 1]), control_effort (Σ_i, N² m² s), position_limit_time
-/// (Σ_i, s), kf_norm_max (‖K_F‖_F), kf_norm_slope (wind-up slope of Fig. 9, 1/s), and the
+/// (Σ_i, s), kf_norm_max (‖K_F‖_F), kf_norm_slope (wind-up slope of Fig. 9, ‖K_F‖_F/s), and the
 /// stepinfo characteristics of θ against the reference steps (step_info.h, MATLAB's
 /// definitions, worst over the joints and steps): rise_time (10–90 %, s), settling_time (2 %
 /// band, s), overshoot (% of the step), steady_state_error (|r − θ| at the end of each step's

@@ -40,8 +40,8 @@ struct Metrics {
   double kf_norm_max = 0.0;    ///< max_t ‖K_F(t)‖_F
   double kf_integrator_norm_final = 0.0;  ///< ‖strictly proper part of G_F{…}‖_F at T
   double kf_integrator_norm_max = 0.0;
-  /// Least-squares slope of ‖K_F(t)‖_F over the last third of the run (wind-up, Fig. 9), 1/s units
-  /// of the gain per second.
+  /// Least-squares slope of ‖K_F(t)‖_F over the last third of the run (wind-up, Fig. 9), in
+  /// ‖K_F‖_F per second (K_F's entries mix N m/(rad s) and N m/rad: no single SI unit).
   double kf_norm_slope_last_third = 0.0;
 };
 

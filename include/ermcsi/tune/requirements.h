@@ -28,7 +28,7 @@ enum class RequirementKind {
 /// "settling_time"; the error names `field` and the allowed words.
 Expected<RequirementKind> parse_requirement_kind(const std::string& text, const std::string& field);
 std::string to_string(RequirementKind kind);
-/// The metric's unit for messages ("rad", "N m", "", "%", "s", "1/s").
+/// The metric's unit for messages ("rad", "N m", "", "%", "s", "‖K_F‖_F/s").
 std::string requirement_unit(RequirementKind kind);
 /// Whether the kind is read off a reference step (needs the step-response characteristics).
 bool requirement_needs_steps(RequirementKind kind);
