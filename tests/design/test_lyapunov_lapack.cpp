@@ -2,7 +2,9 @@
 // four-sum triangular updates, and LAPACK's real Schur form in a build with ERMCSI_WITH_LAPACK=ON)
 // against the long-double Kronecker solve where that is cheap, against Eigen's long-double
 // products, and (with LAPACK) against the same solver on Eigen's Schur form, a second,
-// independent factorisation; without LAPACK that comparison holds trivially.
+// independent factorisation. Without LAPACK (the default build) both solves would run on Eigen's
+// Schur form and agree trivially, so that comparison is not made: the case then checks each
+// solve on its own and says in a warning that the comparison did not run.
 #include <catch2/catch.hpp>
 
 #include <Eigen/QR>
@@ -69,8 +71,13 @@ const char* expected_schur() { return ermcsi::lapack::available() ? "lapack dhse
 
 }  // namespace
 
-TEST_CASE("Lyapunov large path: LAPACK and Eigen Schur forms give the same P", "[lyapunov]") {
+TEST_CASE("Lyapunov large path: residual and symmetry at n 16-100, and in LAPACK builds only "
+          "the same P as on Eigen's Schur form", "[lyapunov]") {
   REQUIRE(ermcsi::detail::lyapunov_large_order() == 16);
+  const bool compare = ermcsi::lapack::available();
+  if (!compare)
+    WARN("built without LAPACK (ERMCSI_WITH_LAPACK=OFF): the LAPACK-vs-Eigen comparison is not "
+         "run, both solves would use Eigen's Schur form");
   for (int n : {16, 17, 33, 60, 100}) {
     for (int kind = 0; kind < 2; ++kind) {
       const unsigned seed = 500u + 7u * static_cast<unsigned>(n) + static_cast<unsigned>(kind);
@@ -81,16 +88,17 @@ TEST_CASE("Lyapunov large path: LAPACK and Eigen Schur forms give the same P", "
       REQUIRE((s.ok() && e.ok()));
       INFO("n " << n << " kind " << kind << " condition " << s->condition);
       CHECK(std::string(ermcsi::detail::lyapunov_schur_method(n)) == expected_schur());
+      CHECK(s->relative_residual <= 1e-15);
+      CHECK(s->symmetry_error <= std::max(1e-13, s->condition * 1e-15));
+      CHECK(s->condition_method == "1-norm estimate");
+      if (!compare) continue;
       // Both are backward stable solves of the same problem, each within ~κε of the true P
       // (κ = condition, an upper bound): the two differ by at most about twice that.
       CHECK(rel(s->P, e->P) <= std::max(1e-13, 2.0 * s->condition * 1e-16));
-      CHECK(s->relative_residual <= 1e-15);
-      CHECK(s->symmetry_error <= std::max(1e-13, s->condition * 1e-15));
       // The 1-norm estimates run on two different (orthogonally similar) Schur forms: the
       // estimator may take other iterates, but both bound the same ‖Ω⁻¹‖₁ from below.
       CHECK(s->sep / e->sep >= 0.5);
       CHECK(s->sep / e->sep <= 2.0);
-      CHECK(s->condition_method == "1-norm estimate");
     }
   }
 }
