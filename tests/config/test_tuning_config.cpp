@@ -185,3 +185,15 @@ scenario = "paper-strict"
   REQUIRE_FALSE(bad.ok());
   CHECK_THAT(bad.message(), Catch::Contains("refrence") && Catch::Contains("reference"));
 }
+
+TEST_CASE("a refusal that names the file stays one line when the file name has a newline",
+          "[config][tune]") {
+  // The simulator's rtol is checked by the problem, under a name that is no key of [tune]:
+  // the error is prefixed by the path instead, which here holds a newline.
+  auto c = load_tuning_config(write_temp("new\nline.toml", "[tune.simulator]\nrtol = -1\n"));
+  REQUIRE_FALSE(c.ok());
+  INFO(c.message());
+  CHECK(c.error().code == ErrorCode::kInvalidInput);
+  CHECK(c.message().find('\n') == std::string::npos);
+  CHECK_THAT(c.message(), Catch::Contains("new\\nline.toml"));
+}
