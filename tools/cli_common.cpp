@@ -127,7 +127,8 @@ std::string unknown_subcommand(const CLI::App& app, int argc, char** argv) {
   }
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  return fmt::format("unknown subcommand '{}'{} (allowed: {})", argv[1],
+  // The word is echoed escaped: a newline in it (a stray quote in the shell) would split the error.
+  return fmt::format("unknown subcommand '{}'{} (allowed: {})", escape_control_chars(argv[1]),
                      did_you_mean(argv[1], names), list);
 }
 
@@ -149,7 +150,8 @@ std::string unknown_flag(const CLI::App& app, int argc, char** argv) {
       continue;  // a value, or a negative number
     const std::string name = arg.substr(0, arg.find('='));
     if (std::find(names.begin(), names.end(), name) != names.end()) continue;
-    return fmt::format("unknown flag '{}'{}{}", name, sub ? " for " + sub->get_name() : "",
+    return fmt::format("unknown flag '{}'{}{}", escape_control_chars(name),
+                       sub ? " for " + sub->get_name() : "",
                        did_you_mean(name, names));
   }
   return "";
@@ -180,8 +182,11 @@ int run_main(const std::string& tool, CLI::App& app, int argc, char** argv,
       std::string what = e.what();
       if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr)
         if (const std::string flag = unknown_flag(app, argc, argv); !flag.empty()) what = flag;
+      // CLI11's own messages may break lines (joined with spaces); what remains of the user's
+      // arguments in them (a '\r', an escape sequence) is escaped.
       for (char& c : what)
         if (c == '\n') c = ' ';
+      what = escape_control_chars(what);
       std::fprintf(stderr, "%s: error: %s (see %s --help)\n", tool.c_str(), what.c_str(),
                    tool.c_str());
       return kExitBadInput;
@@ -191,7 +196,7 @@ int run_main(const std::string& tool, CLI::App& app, int argc, char** argv,
     std::fprintf(stderr, "%s: error: out of memory\n", tool.c_str());
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", tool.c_str(), e.what());
+    std::fprintf(stderr, "%s: error: %s\n", tool.c_str(), escape_control_chars(e.what()).c_str());
     return kExitVerificationFailed;
   }
 }
