@@ -26,8 +26,8 @@ const std::vector<std::string>& sample_metric_names() {
 
 const std::vector<std::string>& sample_metric_units() {
   // K_F's entries have mixed units (N m/(rad s) against the integrated error, N m/rad against
-  // its integrated rate, eqs. (8)-(9)), so ‖K_F‖_F has no single SI unit: kf_norm_max is left
-  // unitless and its slope is in ‖K_F‖_F per second, not 1/s.
+  // its integrated rate, and so on for higher model orders; eqs. (8)-(9)), so ‖K_F‖_F has no
+  // single SI unit: kf_norm_max gets none ("") and its slope is in ‖K_F‖_F per second, not 1/s.
   static const std::vector<std::string> units = {
       "rad s", "rad^2 s", "rad s^2", "rad", "rad", "N m", "N m", "", "N^2 m^2 s", "s", "",
       "‖K_F‖_F/s", "s", "s", "%", "rad"};
