@@ -124,6 +124,11 @@ TEST_CASE("write_mat_file and read_mat_* round-trip matrices and strings bit for
     CHECK(*via_parse == A);
     for (const auto& e : fs::directory_iterator(dir))
       CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+    // The temporary file (mkstemp: 0600) is made shareable, 0644, before it is flushed and
+    // renamed over the target.
+    CHECK((fs::status(path).permissions() & fs::perms::all) ==
+          (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+           fs::perms::others_read));
   }
 }
 
