@@ -2,6 +2,7 @@
 // against the closed form, reports written atomically, and every refusal exiting 2 with a
 // one-line message naming the field and writing nothing.
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -18,8 +19,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Per process: the directory is emptied first, which must not hit another build's suite
+// running the same test at the same time on a shared machine.
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ermcsi-design-cli-" + name);
+  const fs::path dir =
+      fs::temp_directory_path() / ("ermcsi-design-cli-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

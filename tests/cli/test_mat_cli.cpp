@@ -4,6 +4,7 @@
 // The MAT-files are written and read by libmatio (write_mat_file / read_mat_*), v5 and, where
 // this libmatio has HDF5, v7.3.
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -20,8 +21,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Per process: the directory is emptied first, which must not hit another build's suite
+// running the same test at the same time on a shared machine.
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ermcsi-mat-cli-" + name);
+  const fs::path dir =
+      fs::temp_directory_path() / ("ermcsi-mat-cli-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

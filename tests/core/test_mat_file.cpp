@@ -4,6 +4,7 @@
 // line naming FILE.mat:VARIABLE. Variables of classes ermcsi never writes (char, complex, 3-D,
 // single, int32) are made with the matio C API directly.
 #include <catch2/catch.hpp>
+#include <unistd.h>
 #include <matio.h>
 
 #include <cmath>
@@ -19,8 +20,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Per process: the directory is emptied first, which must not hit another build's suite
+// running the same test at the same time on a shared machine.
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ermcsi-mat-" + name);
+  const fs::path dir =
+      fs::temp_directory_path() / ("ermcsi-mat-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
