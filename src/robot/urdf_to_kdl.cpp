@@ -88,10 +88,45 @@ std::string one_line(std::string s) {
 
 // ---- Parsing -------------------------------------------------------------------------------
 
+// Offset of the first byte of `text` that is not part of a valid UTF-8 sequence (overlong forms,
+// surrogates and code points above U+10FFFF included), or npos. Hand-written: TinyXML does not
+// check the encoding, and none of the dependencies offers a validator short of linking ICU.
+std::size_t invalid_utf8_at(const std::string& text) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = byte(i);
+    const std::size_t n = c < 0x80           ? 1
+                          : (c >> 5) == 0x06 ? 2
+                          : (c >> 4) == 0x0e ? 3
+                          : (c >> 3) == 0x1e ? 4
+                                             : 0;  // a continuation byte or 0xf8-0xff
+    if (n == 0 || i + n > text.size()) return i;
+    unsigned long cp = n == 1 ? c : c & (0x7f >> n);
+    for (std::size_t k = 1; k < n; ++k) {
+      if ((byte(i + k) & 0xc0) != 0x80) return i;
+      cp = (cp << 6) | (byte(i + k) & 0x3f);
+    }
+    static constexpr unsigned long kMin[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[n] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return i;
+    i += n;
+  }
+  return std::string::npos;
+}
+
 // urdfdom does not report line numbers, so well-formedness is checked first with TinyXML, the
 // parser urdfdom itself uses (Debian's urdfdom 3.0 is built on TinyXML 2.6, libtinyxml-dev): a
 // document TinyXML accepts here is exactly one urdfdom can read.
 Status check_well_formed(const std::string& xml, const std::string& source, TiXmlDocument& doc) {
+  // The document is parsed as UTF-8, and the robot's, links' and joints' names end up in JSON
+  // reports, which must be valid UTF-8: a stray Latin-1 byte is refused here with its line
+  // rather than failing the report at the end of a run.
+  if (const std::size_t at = invalid_utf8_at(xml); at != std::string::npos) {
+    const auto end = xml.begin() + static_cast<std::ptrdiff_t>(at);
+    const auto line = 1 + std::count(xml.begin(), end, '\n');
+    return invalid_input(fmt::format("{}:{}: not valid UTF-8 (byte 0x{:02x}); the file must be "
+                                     "UTF-8 encoded", source, line,
+                                     static_cast<unsigned char>(xml[at])));
+  }
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (!doc.Error()) return Status::Ok();
   return invalid_input(fmt::format("{}:{}: malformed XML: {}", source, std::max(1, doc.ErrorRow()),

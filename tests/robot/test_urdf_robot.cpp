@@ -501,6 +501,35 @@ TEST_CASE("URDF refusals: malformed XML gives the line", "[robot][urdf]") {
                 {"empty.urdf:1: malformed XML"});
 }
 
+TEST_CASE("URDF refusals: bytes that are not UTF-8 give the line", "[robot][urdf]") {
+  // A Latin-1 byte in the robot's name would otherwise reach the JSON reports (which must be
+  // UTF-8) and fail them at the end of a run; overlong forms and surrogates are refused too.
+  const std::string xml = read(repo("robots/paper-two-link.urdf"));
+  const std::string tag = "<robot name=\"";
+  const std::size_t at = xml.find(tag);
+  REQUIRE(at != std::string::npos);
+  const std::string line = std::to_string(line_of(xml, tag));
+  const auto named = [&](const std::string& bytes) {
+    std::string edited = xml;
+    edited.insert(at + tag.size(), bytes);
+    return edited;
+  };
+  for (const auto& [bytes, shown] : std::vector<std::pair<std::string, std::string>>{
+           {"bad\xff", "0xff"},           // never in UTF-8
+           {"caf\xe9", "0xe9"},           // Latin-1 é: a lead byte without continuation
+           {"\xc0\xaf", "0xc0"},          // overlong '/'
+           {"\xed\xa0\x80", "0xed"},      // the surrogate U+D800
+           {"\xf4\x90\x80\x80", "0xf4"}}) {  // above U+10FFFF
+    INFO(shown);
+    check_refused(load_urdf_string(named(bytes), {}, "latin1.urdf"), ErrorCode::kInvalidInput,
+                  {"latin1.urdf:" + line + ": not valid UTF-8 (byte " + shown + ")"});
+  }
+  // Valid multi-byte UTF-8 (é, ‖, an emoji) is a name like any other.
+  auto ok = load_urdf_string(named("caf\xc3\xa9-\xe2\x80\x96-\xf0\x9f\xa4\x96-"), {}, "utf8.urdf");
+  REQUIRE(ok.ok());
+  CHECK(ok->name().rfind("caf\xc3\xa9-", 0) == 0);
+}
+
 TEST_CASE("URDF refusals: missing file", "[robot][urdf]") {
   check_refused(load_urdf(repo("robots/no-such-robot.urdf"), {}), ErrorCode::kIoError,
                 {"no-such-robot.urdf"});
