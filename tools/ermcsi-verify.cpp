@@ -218,7 +218,9 @@ int run_spr(const SprFlags& f, const CLI::App& sub) {
                                {"reason", v.reason}});
     }
     j["agree"] = agree;
-    std::cout << j.dump(2) << "\n";
+    // "source" names the matrix files, and a Linux file name need not be UTF-8, which JSON must
+    // be: such bytes are written as U+FFFD instead of failing the dump (a type_error, exit 1).
+    std::cout << j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
   } else {
     std::cout << "triple {A, B_E, C_E} from " << source << "\n";
     std::cout << "matrix check (spr.h): " << matrix->BriefReport() << "\n";

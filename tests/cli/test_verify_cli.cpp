@@ -2,6 +2,8 @@
 // report bundle, and that bad input writes nothing.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -173,4 +175,31 @@ TEST_CASE("ermcsi-verify spr: the paper's design triple and matrix files", "[cli
             .exit_code == 2);
   CHECK(run_command(verify() + " spr --d 0.4").exit_code == 2);
   CHECK(run_command(verify() + " spr --A /nonexistent --B " + dir + "/B.txt --C " + dir + "/C.txt").exit_code == 2);
+}
+
+TEST_CASE("ermcsi-verify spr --json: a matrix file name that is not UTF-8 still gives valid JSON",
+          "[cli][verify]") {
+  // Linux file names are bytes; the JSON's "source" names the files and must stay UTF-8, so the
+  // byte 0xff is written as U+FFFD (it made the dump throw: exit 1 with a JSON exception).
+  const std::string dir = "/tmp/ermcsi-verify-cli-latin1-" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string a = dir + "/A\xff.txt";
+  for (const auto& [path, text] : {std::pair<std::string, const char*>{a, "0 1\n-4 -4\n"},
+                                   {dir + "/B.txt", "0\n1\n"},
+                                   {dir + "/C.txt", "1 1\n"}}) {
+    FILE* f = std::fopen(path.c_str(), "w");
+    REQUIRE(f != nullptr);
+    std::fputs(text, f);
+    std::fclose(f);
+  }
+  // A = [0 1; -4 -4], B = [0; 1], C = [1 1]: g = (s + 1)/(s + 2)², Re g > 0 and ω² Re g -> 3:
+  // SPR, exit 0.
+  const auto r = run_command(verify() + " spr --json --A '" + a + "' --B " + dir + "/B.txt --C " +
+                             dir + "/C.txt");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["spr"] == true);
+  CHECK(j["source"].get<std::string>().find("A\xef\xbf\xbd.txt") != std::string::npos);
+  std::filesystem::remove_all(dir);
 }
