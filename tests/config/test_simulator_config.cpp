@@ -29,7 +29,6 @@ TEST_CASE("[simulator] newton_convergence_coefficient is read, and values outsid
   CHECK(c.simulator.newton_convergence_coefficient == 0.1);
   CHECK(c.simulator.Validate().ok());
   for (const char* bad : {"0.0", "1.5", "-0.1", "nan"}) {
-    SimulatorOptions o;
     SimulationConfig d;
     const std::string text = std::string("[simulator]\nnewton_convergence_coefficient = ") + bad;
     const Status read = apply_simulation_toml(text, "sim.toml", &d);
