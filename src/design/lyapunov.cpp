@@ -24,75 +24,29 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // 4x4 paper solve allocation-free; both run the same arithmetic in the same order.
 constexpr int kSmallOrder = 8;
 
-// From this order on, the heap path forms its long-double residuals with the dot kernels below
-// instead of Eigen's long-double products, sums the triangular solves' updates in four partial
-// sums (dot4), and takes the real Schur form from LAPACK when the build was configured with
-// ERMCSI_WITH_LAPACK=ON. Below 16 nothing changes, so the paper's 4x4 design and the shipped
-// robots' 12- and 14-state designs stay bit-identical; at n = 16 the new kernels save a few µs.
+// From this order on, the heap path solves only one triangle of the symmetric equation (the
+// symmetric half solves of Kernel, SLICOT SB03MY's scheme), estimates the condition on the
+// operator restricted to symmetric matrices (SB03QY's), forms its long-double residuals with the
+// dot kernel below instead of Eigen's long-double products, and takes the real Schur form from
+// LAPACK when the build was configured with ERMCSI_WITH_LAPACK=ON. Below 16 nothing changes, so
+// the paper's 4x4 design and the shipped robots' 12- and 14-state designs stay bit-identical.
 // LAPACK is off by default because it is not faster here: Schur form alone, -O3, one process,
 // n = 16 / 60 / 100: Eigen's RealSchur 30 µs / 0.85 ms / 4.9 ms, dgehrd + dorghr + dhseqr with
 // reference LAPACK 3.11 34 µs / 1.33 ms / 6.2 ms, with ATLAS 52 µs / 1.07 ms / 5.3 ms (OpenBLAS
 // 0.3.21 about Eigen's speed); all run the same double-shift QR (dlahqr below n = 75).
 constexpr int kLargeOrder = 16;
 
-// Σ_k a_k x_k + Σ_k b_k c_k accumulated in long double. Eigen's long-double product kernel keeps
-// more accumulators than the x87 stack holds and spills (measured 0.74 ms for one 60x60 product,
-// 25x its double kernel); four accumulators over contiguous columns stay in registers.
-long double dot2_long(const double* a, const double* x, const double* b, const double* c, int n) {
-  long double s0 = 0.0L, s1 = 0.0L, s2 = 0.0L, s3 = 0.0L;
-  int k = 0;
-  for (; k + 1 < n; k += 2) {
-    s0 += static_cast<long double>(a[k]) * x[k];
-    s1 += static_cast<long double>(b[k]) * c[k];
-    s2 += static_cast<long double>(a[k + 1]) * x[k + 1];
-    s3 += static_cast<long double>(b[k + 1]) * c[k + 1];
-  }
-  if (k < n) {
-    s0 += static_cast<long double>(a[k]) * x[k];
-    s1 += static_cast<long double>(b[k]) * c[k];
-  }
-  return (s0 + s2) + (s1 + s3);
-}
-
-// Σ_k x[k·sx] y[k·sy] in four partial sums, for the large path's update sums in the triangular
-// solves: one chain of dependent additions is bound by the adder's latency, four overlap.
-// (Below kLargeOrder the single chain stays, for bit-identical small designs.)
-double dot4(const double* x, Eigen::Index sx, const double* y, Eigen::Index sy, int len) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  int k = 0;
-  for (; k + 3 < len; k += 4) {
-    s0 += x[k * sx] * y[k * sy];
-    s1 += x[(k + 1) * sx] * y[(k + 1) * sy];
-    s2 += x[(k + 2) * sx] * y[(k + 2) * sy];
-    s3 += x[(k + 3) * sx] * y[(k + 3) * sy];
-  }
-  for (; k < len; ++k) s0 += x[k * sx] * y[k * sy];
-  return (s0 + s1) + (s2 + s3);
-}
-
-// AᵀX + XA + Q in long double, rounded once: R_ij = Q_ij + Σ_k A_ki X_kj + Σ_k (Xᵀ)_ki A_kj,
-// every sum over contiguous columns (Xᵀ is formed once).
-Eigen::MatrixXd residual_long_dots(const Eigen::MatrixXd& A, const Eigen::MatrixXd& X,
-                                   const Eigen::MatrixXd& Q) {
-  const int n = static_cast<int>(A.rows());
-  const Eigen::MatrixXd Xt = X.transpose();
-  Eigen::MatrixXd R(n, n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      R(i, j) = static_cast<double>(
-          Q(i, j) + dot2_long(&A(0, i), &X(0, j), &Xt(0, i), &A(0, j), n));
-  return R;
-}
-
-// The same for a symmetric P: PA = (AᵀP)ᵀ, so S = AᵀP once (kept in long double) and
-// R = S + Sᵀ + Q.
+// AᵀP + PA + Q in long double for a symmetric P, rounded once: PA = (AᵀP)ᵀ, so S = AᵀP once
+// (kept in long double) and R = S + Sᵀ + Q. Eigen's long-double product kernel keeps more
+// accumulators than the x87 stack holds and spills (measured 0.74 ms for one 60x60 product,
+// 25x its double kernel); the loop below keeps four accumulators over contiguous columns.
 Eigen::MatrixXd residual_long_dots_symmetric(const Eigen::MatrixXd& A, const Eigen::MatrixXd& P,
                                              const Eigen::MatrixXd& Q) {
   const int n = static_cast<int>(A.rows());
   LMatrix S(n, n);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; i += 2) {
-      // Two columns of A against one of P per pass: dot2_long's second sum is the next row of S.
+      // Two columns of A against one of P per pass: the second sum is the next row of S.
       const int i2 = std::min(i + 1, n - 1);
       long double s0 = 0.0L, s1 = 0.0L, t0 = 0.0L, t1 = 0.0L;
       const double *a = &A(0, i), *b = &A(0, i2), *p = &P(0, j);
@@ -131,10 +85,12 @@ struct Kernel {
   int blocks = 0;
   double scale = 0.0;
   Mat Y, Z;  // workspace of solve(): allocated once per solve_lyapunov call, reused
-  bool large = false;  // n >= kLargeOrder: the dot4 update sums
+  // n >= kLargeOrder: the symmetric half solves below, which read rows of T as columns of Tt.
+  bool large = false;
+  Mat Tt;
 
-  // large_order: n >= kLargeOrder (the dot4 update sums); use_lapack: the Schur form from LAPACK
-  // when linked. The rest is the same.
+  // large_order: n >= kLargeOrder (the symmetric half solves); use_lapack: the Schur form from
+  // LAPACK when linked. The rest is the same.
   Status factor(const Eigen::MatrixXd& A, bool large_order, bool use_lapack) {
     large = large_order;
     if constexpr (MaxN == Eigen::Dynamic) {
@@ -161,6 +117,7 @@ struct Kernel {
     for (int i = 0; i < n; i += (i + 1 < n && T(i + 1, i) != 0.0) ? 2 : 1) start(blocks++) = i;
     start(blocks) = n;
     scale = std::max(T.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+    if (large) Tt = T.transpose();
     Y.resize(n, n);
     Z.resize(n, n);
     return Status::Ok();
@@ -226,7 +183,6 @@ struct Kernel {
   // increasing (k, l) order, because Tᵀ is block lower and T block upper triangular. The two
   // update sums run sequentially over contiguous columns of T; no allocation.
   Status triangular(Mat& Yz) const {
-    const int n = static_cast<int>(T.rows());
     double R[4], W[4];
     for (int bk = 0; bk < blocks; ++bk) {
       const int k0 = start(bk), p = start(bk + 1) - k0;
@@ -235,12 +191,6 @@ struct Kernel {
         for (int j = 0; j < q; ++j)
           for (int i = 0; i < p; ++i) {
             double r = Yz(k0 + i, l0 + j);
-            if (large) {
-              r -= dot4(&T(0, k0 + i), 1, &Yz(0, l0 + j), 1, k0);
-              r -= dot4(&Yz(k0 + i, 0), n, &T(0, l0 + j), 1, l0);
-              R[j * p + i] = r;
-              continue;
-            }
             const double* t = &T(0, k0 + i);
             const double* z = &Yz(0, l0 + j);
             double s = 0.0;
@@ -272,15 +222,6 @@ struct Kernel {
         for (int j = 0; j < q; ++j)
           for (int i = 0; i < p; ++i) {
             double r = Gw(k0 + i, l0 + j);
-            if (large) {
-              const int a0 = k0 + p, b0 = l0 + q;
-              r -= dot4(&T(k0 + i, std::min(a0, n - 1)), n, &Gw(std::min(a0, n - 1), l0 + j), 1,
-                        n - a0);
-              r -= dot4(&Gw(k0 + i, std::min(b0, n - 1)), n, &T(l0 + j, std::min(b0, n - 1)), n,
-                        n - b0);
-              R[j * p + i] = r;
-              continue;
-            }
             for (int a = k0 + p; a < n; ++a) r -= T(k0 + i, a) * Gw(a, l0 + j);
             for (int b = l0 + q; b < n; ++b) r -= Gw(k0 + i, b) * T(l0 + j, b);
             R[j * p + i] = r;
@@ -290,6 +231,92 @@ struct Kernel {
           for (int i = 0; i < p; ++i) Gw(k0 + i, l0 + j) = W[j * p + i];
       }
     }
+    return Status::Ok();
+  }
+
+  // The symmetric half solves of the large path (SLICOT SB03MY's scheme): for a symmetric
+  // right-hand side the solution is symmetric, so only the blocks on and above the block
+  // diagonal are solved (half the work of triangular()) and each is mirrored below it at once.
+  // The mirror makes every update sum a dot product of two contiguous columns: a row of Z is a
+  // column of Z, a row of T a column of Tt. Only the upper triangle of the input is read (the
+  // lower one is overwritten by the mirror); on return the whole matrix holds the solution.
+  static double dot(const double* x, const double* y, int len) {
+    if (len <= 0) return 0.0;
+    return Eigen::Map<const Eigen::VectorXd>(x, len).dot(Eigen::Map<const Eigen::VectorXd>(y, len));
+  }
+
+  // Writes the solved p x q block W at (k0, l0) and its mirror at (l0, k0). A diagonal block
+  // (k0 == l0) was solved from a symmetric right-hand side; its two off-diagonal entries agree
+  // to rounding and are averaged, so that the stored Z is exactly symmetric.
+  static void store_mirrored(Mat& Z, int k0, int p, int l0, int q, double* W) {
+    if (k0 == l0 && p == 2) W[1] = W[2] = 0.5 * (W[1] + W[2]);
+    for (int j = 0; j < q; ++j)
+      for (int i = 0; i < p; ++i) Z(k0 + i, l0 + j) = Z(l0 + j, k0 + i) = W[j * p + i];
+  }
+
+  // Tᵀ Z + Z T = Y for symmetric Y (Y overwritten by Z): columns of blocks l in increasing
+  // order, blocks k <= l of each in increasing order, as triangular() restricted to k <= l.
+  Status triangular_symmetric(Mat& Z) const {
+    const int n = static_cast<int>(T.rows());
+    const double* t = T.data();
+    const double* z = Z.data();
+    double R[4], W[4];
+    for (int bl = 0; bl < blocks; ++bl) {
+      const int l0 = start(bl), q = start(bl + 1) - l0;
+      for (int bk = 0; bk <= bl; ++bk) {
+        const int k0 = start(bk), p = start(bk + 1) - k0;
+        for (int j = 0; j < q; ++j)
+          for (int i = 0; i < p; ++i) {
+            const int row = k0 + i, col = l0 + j;
+            // Z(a, col), a < k0: this column, done; Z(row, b) = Z(b, row), b < l0: mirrored.
+            R[j * p + i] = Z(std::min(row, col), std::max(row, col)) -
+                           dot(t + std::ptrdiff_t(row) * n, z + std::ptrdiff_t(col) * n, k0) -
+                           dot(z + std::ptrdiff_t(row) * n, t + std::ptrdiff_t(col) * n, l0);
+          }
+        ERMCSI_RETURN_IF_ERROR(block_solve(k0, p, l0, q, R, W, false));
+        store_mirrored(Z, k0, p, l0, q, W);
+      }
+    }
+    return Status::Ok();
+  }
+
+  // T W + W Tᵀ = G for symmetric G (G overwritten by W): the adjoint of triangular_symmetric,
+  // blocks in decreasing order, k <= l.
+  Status triangular_adjoint_symmetric(Mat& G) const {
+    const int n = static_cast<int>(T.rows());
+    const double* tt = Tt.data();
+    const double* g = G.data();
+    double R[4], W[4];
+    for (int bl = blocks - 1; bl >= 0; --bl) {
+      const int l0 = start(bl), q = start(bl + 1) - l0;
+      for (int bk = bl; bk >= 0; --bk) {
+        const int k0 = start(bk), p = start(bk + 1) - k0;
+        const int a0 = k0 + p, b0 = l0 + q;
+        for (int j = 0; j < q; ++j)
+          for (int i = 0; i < p; ++i) {
+            const int row = k0 + i, col = l0 + j;
+            // Σ_{a >= a0} T(row, a) W(a, col) + Σ_{b >= b0} W(row, b) T(col, b), with
+            // T(r, a) = Tt(a, r) and W(row, b) = W(b, row) (mirrored).
+            R[j * p + i] =
+                G(std::min(row, col), std::max(row, col)) -
+                dot(tt + std::ptrdiff_t(row) * n + a0, g + std::ptrdiff_t(col) * n + a0, n - a0) -
+                dot(g + std::ptrdiff_t(row) * n + b0, tt + std::ptrdiff_t(col) * n + b0, n - b0);
+          }
+        ERMCSI_RETURN_IF_ERROR(block_solve(k0, p, l0, q, R, W, true));
+        store_mirrored(G, k0, p, l0, q, W);
+      }
+    }
+    return Status::Ok();
+  }
+
+  // Mᵀ X + X M = F for a symmetric F with the half solve: X is symmetric up to the rounding of
+  // the back transformation U Z Uᵀ (Z itself is exactly symmetric).
+  Status solve_symmetric(const Mat& F, Mat* X) {
+    Z.noalias() = U.transpose() * F;
+    Y.noalias() = Z * U;
+    ERMCSI_RETURN_IF_ERROR(triangular_symmetric(Y));
+    Z.noalias() = U * Y;
+    X->noalias() = Z * U.transpose();
     return Status::Ok();
   }
 
@@ -348,6 +375,44 @@ struct Kernel {
     ERMCSI_RETURN_IF_ERROR(triangular(y));
     return std::max(estimate, 2.0 * y.cwiseAbs().sum() / (3.0 * N));
   }
+
+  // The same estimate for the operator restricted to symmetric matrices, Ω_T,sym⁻¹ (SLICOT
+  // SB03QY's choice), with the half solves: every right-hand side of the problem (Q, the
+  // residual, AᵀΔP-type perturbations ΔAᵀP + PΔA) is symmetric, so this is the norm that bounds
+  // the error of P, and ‖Ω_sym⁻¹‖ <= ‖Ω⁻¹‖. The Hager iteration runs on the unit ball of
+  // Σ_ij |X_ij| over symmetric X, whose vertices are ±E_ii and ±(E_ij + E_ji)/2; the gradient
+  // sign(Y) of a symmetric Y is symmetric, and the adjoint maps it to a symmetric W.
+  Expected<double> estimate_inverse_norm1_symmetric() {
+    const int n = static_cast<int>(T.rows());
+    Mat x = Mat::Constant(n, n, 1.0 / (double(n) * n)), y(n, n), z(n, n);
+    double estimate = 0.0;
+    Eigen::Index last_r = -1, last_c = -1;
+    for (int iter = 0; iter < 5; ++iter) {
+      y = x;
+      ERMCSI_RETURN_IF_ERROR(triangular_symmetric(y));
+      estimate = std::max(estimate, y.cwiseAbs().sum());
+      z = y.unaryExpr([](double v) { return v >= 0.0 ? 1.0 : -1.0; });
+      ERMCSI_RETURN_IF_ERROR(triangular_adjoint_symmetric(z));
+      Eigen::Index r = 0, c = 0;
+      const double zmax = z.cwiseAbs().maxCoeff(&r, &c);
+      if (r > c) std::swap(r, c);  // the same vertex either way
+      if (iter > 0 && (zmax <= (z.cwiseProduct(x)).sum() || (r == last_r && c == last_c))) break;
+      last_r = r;
+      last_c = c;
+      x.setZero();
+      x(r, c) = x(c, r) = r == c ? 1.0 : 0.5;
+    }
+    // Higham's alternating test vector, on the upper triangle (m = 0 .. M − 1) and mirrored;
+    // ‖Ω⁻¹x‖₁ / ‖x‖₁ bounds the norm from below like every iterate.
+    const double M = 0.5 * n * (n + 1.0);
+    int m = 0;
+    for (int c = 0; c < n; ++c)
+      for (int r = 0; r <= c; ++r, ++m)
+        y(r, c) = y(c, r) = (m % 2 == 0 ? 1.0 : -1.0) * (1.0 + (M > 1 ? m / (M - 1) : 0.0));
+    const double ynorm = y.cwiseAbs().sum();
+    ERMCSI_RETURN_IF_ERROR(triangular_symmetric(y));
+    return std::max(estimate, y.cwiseAbs().sum() / ynorm);
+  }
 };
 
 Eigen::MatrixXd kronecker_operator(const Eigen::MatrixXd& A) {
@@ -397,12 +462,7 @@ Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
   const int n = static_cast<int>(A_in.rows());
   const Mat A = A_in;
   const Mat Qs = 0.5 * (Q_in + Q_in.transpose());
-  auto residual = [&](const Mat& X) -> Mat {
-    if constexpr (MaxN == Eigen::Dynamic) {
-      if (large) return residual_long_dots(A, X, Qs);
-    }
-    return K::residual_long(A, X, Qs);
-  };
+  auto residual = [&](const Mat& X) -> Mat { return K::residual_long(A, X, Qs); };
   auto residual_symmetric = [&](const Mat& P) -> Mat {
     if constexpr (MaxN == Eigen::Dynamic) {
       if (large) return residual_long_dots_symmetric(A, P, Qs);
@@ -413,15 +473,30 @@ Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
   K k;
   ERMCSI_RETURN_IF_ERROR(k.factor(A_in, large, large && lapack_schur));
   Mat X(n, n), dX(n, n);
-  ERMCSI_RETURN_IF_ERROR(k.solve(-Qs, &X));
   LyapunovSolution s;
-  for (int step = 0; step < options.refinement_steps; ++step) {
-    ERMCSI_RETURN_IF_ERROR(k.solve(-residual(X), &dX));
-    X += dX;
-    s.refinement_steps = step + 1;
+  if (large) {
+    // The half solves keep X symmetric in Schur coordinates; the asymmetry left is that of the
+    // back transformation, measured on the first solve, and X is symmetrised before each
+    // residual, which then needs one long-double product instead of two.
+    ERMCSI_RETURN_IF_ERROR(k.solve_symmetric(-Qs, &X));
+    const double xnorm = X.norm();
+    s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
+    X = 0.5 * (X + X.transpose()).eval();
+    for (int step = 0; step < options.refinement_steps; ++step) {
+      ERMCSI_RETURN_IF_ERROR(k.solve_symmetric(-residual_symmetric(X), &dX));
+      X += 0.5 * (dX + dX.transpose());
+      s.refinement_steps = step + 1;
+    }
+  } else {
+    ERMCSI_RETURN_IF_ERROR(k.solve(-Qs, &X));
+    for (int step = 0; step < options.refinement_steps; ++step) {
+      ERMCSI_RETURN_IF_ERROR(k.solve(-residual(X), &dX));
+      X += dX;
+      s.refinement_steps = step + 1;
+    }
+    const double xnorm = X.norm();
+    s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
   }
-  const double xnorm = X.norm();
-  s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
   const Mat P = 0.5 * (X + X.transpose());
   s.P = P;
   s.residual = residual_symmetric(P).norm();
@@ -438,7 +513,7 @@ Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
     s.condition_method = "kronecker-svd";
     inverse_norm = s.sep > 0.0 ? 1.0 / s.sep : std::numeric_limits<double>::infinity();
   } else {
-    auto est = k.estimate_inverse_norm1();
+    auto est = large ? k.estimate_inverse_norm1_symmetric() : k.estimate_inverse_norm1();
     if (!est) return est.error();
     inverse_norm = *est;
     s.sep = inverse_norm > 0.0 ? 1.0 / inverse_norm : 0.0;
