@@ -3,6 +3,7 @@ ermcsi_stage(design
     reference_model.cpp
     lyapunov.cpp
     lapack_schur.cpp
+    francis_schur.cpp
     compensator.cpp
   DEPS ermcsi_verify)
 if(ERMCSI_LAPACK_FOUND)

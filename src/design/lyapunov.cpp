@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ermcsi/core/checks.h"
+#include "francis_schur.h"
 #include "lapack_schur.h"
 #include "lyapunov_internal.h"
 
@@ -96,6 +97,10 @@ struct Kernel {
     if constexpr (MaxN == Eigen::Dynamic) {
       if (use_lapack && lapack::available()) {
         ERMCSI_RETURN_IF_ERROR(lapack::real_schur(A, &T, &U));
+        return index_blocks();
+      }
+      if (large_order) {  // Eigen's algorithm with the reflectors inlined, francis_schur.h
+        ERMCSI_RETURN_IF_ERROR(francis::real_schur(A, &T, &U));
         return index_blocks();
       }
     }
