@@ -122,10 +122,89 @@ struct Kernel {
     for (int i = 0; i < n; i += (i + 1 < n && T(i + 1, i) != 0.0) ? 2 : 1) start(blocks++) = i;
     start(blocks) = n;
     scale = std::max(T.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
-    if (large) Tt = T.transpose();
     Y.resize(n, n);
     Z.resize(n, n);
+    if (!large) return Status::Ok();
+    Tt = T.transpose();
+    return factor_pairs();
+  }
+
+  // The large path's block systems, factored once: every half solve and the estimator visit
+  // the same (k, l) pairs, and the pq x pq system of block_solve (up to 4x4, built and
+  // eliminated on each visit) cost about 700 instructions a pair. The adjoint's system is the
+  // transpose (I⊗Tkk + Tll⊗I = (I⊗Tkkᵀ + Tllᵀ⊗I)ᵀ), solved with the same factors.
+  struct PairLU {
+    double lu[4][4];  // P K = L U, L unit lower (below the diagonal), U upper
+    int swap[4];      // row c was swapped with row swap[c] at step c
+    int pq;
+  };
+  std::vector<PairLU> pairs;  // pair (bk <= bl) at bl (bl + 1) / 2 + bk
+
+  Status factor_pairs() {
+    pairs.resize(static_cast<std::size_t>(blocks) * (blocks + 1) / 2);
+    for (int bl = 0; bl < blocks; ++bl) {
+      const int l0 = start(bl), q = start(bl + 1) - l0;
+      for (int bk = 0; bk <= bl; ++bk) {
+        const int k0 = start(bk), p = start(bk + 1) - k0;
+        PairLU& f = pairs[static_cast<std::size_t>(bl) * (bl + 1) / 2 + bk];
+        f.pq = p * q;
+        auto& K = f.lu;
+        for (int r = 0; r < f.pq; ++r)
+          for (int c = 0; c < f.pq; ++c) K[r][c] = 0.0;
+        for (int c = 0; c < q; ++c)
+          for (int i = 0; i < p; ++i)
+            for (int j = 0; j < p; ++j) K[c * p + i][c * p + j] += T(k0 + j, k0 + i);
+        for (int r = 0; r < q; ++r)
+          for (int c = 0; c < q; ++c)
+            for (int i = 0; i < p; ++i) K[r * p + i][c * p + i] += T(l0 + c, l0 + r);
+        // Partial pivoting; the smallest pivot is block_solve's singularity test.
+        for (int c = 0; c < f.pq; ++c) {
+          int piv = c;
+          for (int r = c + 1; r < f.pq; ++r)
+            if (std::abs(K[r][c]) > std::abs(K[piv][c])) piv = r;
+          f.swap[c] = piv;
+          if (piv != c)
+            for (int j = 0; j < f.pq; ++j) std::swap(K[c][j], K[piv][j]);
+          if (!(std::abs(K[c][c]) > 4.0 * kEps * scale)) return singular(std::abs(K[c][c]));
+          for (int r = c + 1; r < f.pq; ++r) {
+            K[r][c] /= K[c][c];
+            for (int j = c + 1; j < f.pq; ++j) K[r][j] -= K[r][c] * K[c][j];
+          }
+        }
+      }
+    }
     return Status::Ok();
+  }
+
+  // block_solve for pair (bk <= bl) from its factors: K w = r, or Kᵀ w = r for the adjoint.
+  void pair_solve(int bk, int bl, const double* R, double* W, bool adjoint) const {
+    const PairLU& f = pairs[static_cast<std::size_t>(bl) * (bl + 1) / 2 + bk];
+    const auto& K = f.lu;
+    const int m = f.pq;
+    if (m == 1) {
+      W[0] = R[0] / K[0][0];
+      return;
+    }
+    double b[4];
+    for (int i = 0; i < m; ++i) b[i] = R[i];
+    if (!adjoint) {  // L U w = P r
+      for (int c = 0; c < m; ++c) std::swap(b[c], b[f.swap[c]]);
+      for (int i = 1; i < m; ++i)
+        for (int j = 0; j < i; ++j) b[i] -= K[i][j] * b[j];
+      for (int i = m - 1; i >= 0; --i) {
+        for (int j = i + 1; j < m; ++j) b[i] -= K[i][j] * b[j];
+        b[i] /= K[i][i];
+      }
+    } else {  // Uᵀ Lᵀ (P w) = r
+      for (int i = 0; i < m; ++i) {
+        for (int j = 0; j < i; ++j) b[i] -= K[j][i] * b[j];
+        b[i] /= K[i][i];
+      }
+      for (int i = m - 2; i >= 0; --i)
+        for (int j = i + 1; j < m; ++j) b[i] -= K[j][i] * b[j];
+      for (int c = m - 1; c >= 0; --c) std::swap(b[c], b[f.swap[c]]);
+    }
+    for (int i = 0; i < m; ++i) W[i] = b[i];
   }
 
   // Tkkᵀ W + W Tll = R (adjoint false) or Tkk W + W Tllᵀ = R (adjoint true) for one p x q block,
@@ -278,7 +357,7 @@ struct Kernel {
                            dot(t + std::ptrdiff_t(row) * n, z + std::ptrdiff_t(col) * n, k0) -
                            dot(z + std::ptrdiff_t(row) * n, t + std::ptrdiff_t(col) * n, l0);
           }
-        ERMCSI_RETURN_IF_ERROR(block_solve(k0, p, l0, q, R, W, false));
+        pair_solve(bk, bl, R, W, false);
         store_mirrored(Z, k0, p, l0, q, W);
       }
     }
@@ -307,7 +386,7 @@ struct Kernel {
                 dot(tt + std::ptrdiff_t(row) * n + a0, g + std::ptrdiff_t(col) * n + a0, n - a0) -
                 dot(g + std::ptrdiff_t(row) * n + b0, tt + std::ptrdiff_t(col) * n + b0, n - b0);
           }
-        ERMCSI_RETURN_IF_ERROR(block_solve(k0, p, l0, q, R, W, true));
+        pair_solve(bk, bl, R, W, true);
         store_mirrored(G, k0, p, l0, q, W);
       }
     }
