@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -205,6 +206,26 @@ struct Kernel {
       for (int c = m - 1; c >= 0; --c) std::swap(b[c], b[f.swap[c]]);
     }
     for (int i = 0; i < m; ++i) W[i] = b[i];
+  }
+
+  // λ(M) from the diagonal blocks of T, with Eigen::EigenSolver's formula for a 2x2 block
+  // [a b; c d] (complex pair (a + d)/2 ± i·sqrt(−((a − d)²/4 + bc)), scaled against overflow).
+  Eigen::VectorXcd eigenvalues() const {
+    Eigen::VectorXcd ev(T.rows());
+    for (int b = 0; b < blocks; ++b) {
+      const int i = start(b);
+      if (start(b + 1) - i == 1) {
+        ev(i) = T(i, i);
+        continue;
+      }
+      const double p = 0.5 * (T(i, i) - T(i + 1, i + 1));
+      const double maxval = std::max(std::abs(p), std::max(std::abs(T(i + 1, i)), std::abs(T(i, i + 1))));
+      const double t0 = T(i + 1, i) / maxval, t1 = T(i, i + 1) / maxval, p0 = p / maxval;
+      const double z = maxval * std::sqrt(std::abs(p0 * p0 + t0 * t1));
+      ev(i) = std::complex<double>(T(i + 1, i + 1) + p, z);
+      ev(i + 1) = std::complex<double>(T(i + 1, i + 1) + p, -z);
+    }
+    return ev;
   }
 
   // Tkkᵀ W + W Tll = R (adjoint false) or Tkk W + W Tllᵀ = R (adjoint true) for one p x q block,
@@ -540,7 +561,8 @@ template <int MaxN>
 Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
                                              const Eigen::MatrixXd& Q_in,
                                              const LyapunovOptions& options, bool large,
-                                             bool lapack_schur) {
+                                             bool lapack_schur,
+                                             Eigen::VectorXcd* eigenvalues = nullptr) {
   using K = Kernel<MaxN>;
   using Mat = typename K::Mat;
   const int n = static_cast<int>(A_in.rows());
@@ -556,6 +578,7 @@ Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
 
   K k;
   ERMCSI_RETURN_IF_ERROR(k.factor(A_in, large, large && lapack_schur));
+  if (eigenvalues) *eigenvalues = k.eigenvalues();
   Mat X(n, n), dX(n, n);
   LyapunovSolution s;
   if (large) {
@@ -613,12 +636,16 @@ namespace {
 
 // Validation and the choice of path shared by solve_lyapunov and its Eigen-only twin:
 // lapack_schur lets the large path take LAPACK's Schur form when the build has it.
+// eigenvalues (n >= kLargeOrder only): λ(A) from the Schur form the solve computed anyway.
 Expected<LyapunovSolution> solve_validated(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
-                                           const LyapunovOptions& options, bool lapack_schur) {
+                                           const LyapunovOptions& options, bool lapack_schur,
+                                           Eigen::VectorXcd* eigenvalues = nullptr) {
   ERMCSI_RETURN_IF_ERROR(options.Validate());
   ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
   if (A.rows() <= kSmallOrder) return solve_lyapunov_in<kSmallOrder>(A, Q, options, false, false);
-  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options, A.rows() >= kLargeOrder, lapack_schur);
+  const bool large = A.rows() >= kLargeOrder;
+  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options, large, lapack_schur,
+                                           large ? eigenvalues : nullptr);
 }
 
 }  // namespace
@@ -655,14 +682,20 @@ Expected<LyapResult> lyap(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
   ERMCSI_RETURN_IF_ERROR(options.Validate());
   ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
   LyapResult r;
-  const Eigen::EigenSolver<Eigen::MatrixXd> eig(A, false);
-  if (eig.info() != Eigen::Success)
-    return numerical_failure("lyap: the eigenvalues of A did not converge");
-  r.eigenvalues = eig.eigenvalues();
+  // From order kLargeOrder on, λ(A) come from the solver's own Schur form (a second
+  // decomposition cost ~60 % of the solve's); below it, from Eigen::EigenSolver as before.
+  const bool large = A.rows() >= kLargeOrder;
+  if (!large) {
+    const Eigen::EigenSolver<Eigen::MatrixXd> eig(A, false);
+    if (eig.info() != Eigen::Success)
+      return numerical_failure("lyap: the eigenvalues of A did not converge");
+    r.eigenvalues = eig.eigenvalues();
+  }
+  auto s = large ? solve_validated(A, Q, options.solver, true, &r.eigenvalues)
+                 : solve_lyapunov(A, Q, options.solver);
+  if (!s) return s.error();
   r.spectral_abscissa = r.eigenvalues.real().maxCoeff();
   r.hurwitz = r.spectral_abscissa < 0.0;
-  auto s = solve_lyapunov(A, Q, options.solver);
-  if (!s) return s.error();
   r.solution = std::move(*s);
   const LyapunovSolution& p = r.solution;
   r.min_eig_P = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(p.P, Eigen::EigenvaluesOnly)

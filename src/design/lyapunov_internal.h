@@ -8,9 +8,9 @@
 
 namespace ermcsi::detail {
 
-/// solve_lyapunov with the real Schur form always from Eigen, even where the build would take
-/// it from LAPACK (n >= lyapunov_large_order()): the second method the LAPACK path is tested
-/// against. Same errors as solve_lyapunov.
+/// solve_lyapunov with the real Schur form always from Eigen's algorithm, even where the build
+/// would take it from LAPACK (n >= lyapunov_large_order()): the second method the LAPACK path is
+/// tested against. Same errors as solve_lyapunov.
 Expected<LyapunovSolution> solve_lyapunov_eigen_schur(const Eigen::MatrixXd& A,
                                                       const Eigen::MatrixXd& Q,
                                                       const LyapunovOptions& options = {});
@@ -19,8 +19,9 @@ Expected<LyapunovSolution> solve_lyapunov_eigen_schur(const Eigen::MatrixXd& A,
 /// LAPACK, when linked).
 int lyapunov_large_order();
 
-/// Where solve_lyapunov takes the real Schur form from at order n: "eigen" (Eigen's RealSchur)
-/// or "lapack dhseqr" (dgehrd + dorghr + dhseqr: n >= 16 in a build with ERMCSI_WITH_LAPACK=ON).
+/// Where solve_lyapunov takes the real Schur form from at order n: "eigen" (Eigen's algorithm:
+/// Eigen::RealSchur below 16, its port with inlined reflectors, francis_schur.h, from 16 on) or
+/// "lapack dhseqr" (dgehrd + dorghr + dhseqr: n >= 16 in a build with ERMCSI_WITH_LAPACK=ON).
 const char* lyapunov_schur_method(int n);
 
 }  // namespace ermcsi::detail
