@@ -168,7 +168,8 @@ struct Sweep {
 
 }  // namespace
 
-Status real_schur(const Eigen::MatrixXd& M, Eigen::MatrixXd* T, Eigen::MatrixXd* U) {
+Status real_schur(const Eigen::MatrixXd& M, Eigen::MatrixXd* T, Eigen::MatrixXd* U,
+                  Eigen::HessenbergDecomposition<Eigen::MatrixXd>* hess) {
   const Index n = M.rows();
   const double scale = M.cwiseAbs().maxCoeff();
   if (scale < std::numeric_limits<double>::min()) {
@@ -176,9 +177,11 @@ Status real_schur(const Eigen::MatrixXd& M, Eigen::MatrixXd* T, Eigen::MatrixXd*
     U->setIdentity(n, n);
     return Status::Ok();
   }
-  const Eigen::HessenbergDecomposition<Eigen::MatrixXd> hess(M / scale);
-  *U = hess.matrixQ();
-  *T = hess.matrixH();
+  Eigen::HessenbergDecomposition<Eigen::MatrixXd> local;
+  Eigen::HessenbergDecomposition<Eigen::MatrixXd>& h = hess ? *hess : local;
+  h.compute(M / scale);
+  *U = h.matrixQ();
+  *T = h.matrixH();
   Sweep w{*T, *U, n};
   // The L1 norm of the Hessenberg matrix and Eigen's deflation floor (ε² of it).
   double norm = 0.0;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 
 #include "ermcsi/core/status.h"
 
@@ -14,7 +15,9 @@ namespace ermcsi::francis {
 /// The same algorithm as Eigen::RealSchur (Hessenberg reduction by Eigen, then the same shifts,
 /// deflation test, exceptional shifts and iteration limit, 40 per row), so T and U agree with
 /// Eigen's to rounding. M: n x n, finite. Errors: kNumericalFailure when the QR iteration does
-/// not converge.
-Status real_schur(const Eigen::MatrixXd& M, Eigen::MatrixXd* T, Eigen::MatrixXd* U);
+/// not converge. hess: the Hessenberg reduction's storage, reused across calls when given (no
+/// allocation at an unchanged n).
+Status real_schur(const Eigen::MatrixXd& M, Eigen::MatrixXd* T, Eigen::MatrixXd* U,
+                  Eigen::HessenbergDecomposition<Eigen::MatrixXd>* hess = nullptr);
 
 }  // namespace ermcsi::francis

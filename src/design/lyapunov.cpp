@@ -7,6 +7,8 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <memory>
+#include <type_traits>
 #include <sstream>
 #include <vector>
 
@@ -38,38 +40,32 @@ constexpr int kSmallOrder = 8;
 // 0.3.21 about Eigen's speed); all run the same double-shift QR (dlahqr below n = 75).
 constexpr int kLargeOrder = 16;
 
-// AᵀP + PA + Q in long double for a symmetric P, rounded once: PA = (AᵀP)ᵀ, so S = AᵀP once
-// (kept in long double) and R = S + Sᵀ + Q. Eigen's long-double product kernel keeps more
-// accumulators than the x87 stack holds and spills (measured 0.74 ms for one 60x60 product,
-// 25x its double kernel); the loop below keeps four accumulators over contiguous columns.
-Eigen::MatrixXd residual_long_dots_symmetric(const Eigen::MatrixXd& A, const Eigen::MatrixXd& P,
-                                             const Eigen::MatrixXd& Q) {
+// AᵀP + PA + Q in long double for a symmetric P, rounded once, into R: PA = (AᵀP)ᵀ, so
+// R_ij = R_ji = Q_ij + S_ij + S_ji with S = AᵀP, both dots of a pair formed together (no
+// long-double matrix is stored, and R is exactly symmetric). Eigen's long-double product kernel
+// keeps more accumulators than the x87 stack holds and spills (measured 0.74 ms for one 60x60
+// product, 25x its double kernel); the loop below keeps four accumulators.
+void residual_long_dots_symmetric(const Eigen::MatrixXd& A, const Eigen::MatrixXd& P,
+                                  const Eigen::MatrixXd& Q, Eigen::MatrixXd* R) {
   const int n = static_cast<int>(A.rows());
-  LMatrix S(n, n);
+  R->resize(n, n);
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; i += 2) {
-      // Two columns of A against one of P per pass: the second sum is the next row of S.
-      const int i2 = std::min(i + 1, n - 1);
+    for (int i = 0; i <= j; ++i) {
+      const double *ai = &A(0, i), *pj = &P(0, j), *aj = &A(0, j), *pi = &P(0, i);
       long double s0 = 0.0L, s1 = 0.0L, t0 = 0.0L, t1 = 0.0L;
-      const double *a = &A(0, i), *b = &A(0, i2), *p = &P(0, j);
       int k = 0;
       for (; k + 1 < n; k += 2) {
-        s0 += static_cast<long double>(a[k]) * p[k];
-        t0 += static_cast<long double>(b[k]) * p[k];
-        s1 += static_cast<long double>(a[k + 1]) * p[k + 1];
-        t1 += static_cast<long double>(b[k + 1]) * p[k + 1];
+        s0 += static_cast<long double>(ai[k]) * pj[k];
+        t0 += static_cast<long double>(aj[k]) * pi[k];
+        s1 += static_cast<long double>(ai[k + 1]) * pj[k + 1];
+        t1 += static_cast<long double>(aj[k + 1]) * pi[k + 1];
       }
       if (k < n) {
-        s0 += static_cast<long double>(a[k]) * p[k];
-        t0 += static_cast<long double>(b[k]) * p[k];
+        s0 += static_cast<long double>(ai[k]) * pj[k];
+        t0 += static_cast<long double>(aj[k]) * pi[k];
       }
-      S(i, j) = s0 + s1;
-      S(i2, j) = t0 + t1;
+      (*R)(i, j) = (*R)(j, i) = static_cast<double>(Q(i, j) + ((s0 + s1) + (t0 + t1)));
     }
-  Eigen::MatrixXd R(n, n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) R(i, j) = static_cast<double>(S(i, j) + S(j, i) + Q(i, j));
-  return R;
 }
 
 template <int MaxN>
@@ -90,6 +86,12 @@ struct Kernel {
   // n >= kLargeOrder: the symmetric half solves below, which read rows of T as columns of Tt.
   bool large = false;
   Mat Tt;
+  // The large path's workspaces (solve_large, estimate_inverse_norm1_symmetric) and, with
+  // heap storage, the Hessenberg reduction's: kept with the factors so that a cached Kernel
+  // reuses them.
+  Mat wX, wdX, wR, wQ, ex, ey, ez;
+  std::conditional_t<MaxN == Eigen::Dynamic, Eigen::HessenbergDecomposition<Eigen::MatrixXd>, char>
+      hess{};
 
   // large_order: n >= kLargeOrder (the symmetric half solves); use_lapack: the Schur form from
   // LAPACK when linked. The rest is the same.
@@ -101,7 +103,7 @@ struct Kernel {
         return index_blocks();
       }
       if (large_order) {  // Eigen's algorithm with the reflectors inlined, francis_schur.h
-        ERMCSI_RETURN_IF_ERROR(francis::real_schur(A, &T, &U));
+        ERMCSI_RETURN_IF_ERROR(francis::real_schur(A, &T, &U, &hess));
         return index_blocks();
       }
     }
@@ -489,7 +491,10 @@ struct Kernel {
   // sign(Y) of a symmetric Y is symmetric, and the adjoint maps it to a symmetric W.
   Expected<double> estimate_inverse_norm1_symmetric() {
     const int n = static_cast<int>(T.rows());
-    Mat x = Mat::Constant(n, n, 1.0 / (double(n) * n)), y(n, n), z(n, n);
+    Mat &x = ex, &y = ey, &z = ez;
+    x.setConstant(n, n, 1.0 / (double(n) * n));
+    y.resize(n, n);
+    z.resize(n, n);
     double estimate = 0.0;
     Eigen::Index last_r = -1, last_c = -1;
     for (int iter = 0; iter < 5; ++iter) {
@@ -557,70 +562,115 @@ Status LyapunovOptions::Validate() const {
 
 namespace {
 
+// sep and the Kronecker condition from the SVD of the n² x n² operator; returns ‖Ω⁻¹‖₂.
+double condition_exact(const Eigen::MatrixXd& A, LyapunovSolution* s) {
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(kronecker_operator(A));
+  const Eigen::VectorXd sv = svd.singularValues();
+  s->sep = sv(sv.size() - 1);
+  s->kronecker_condition =
+      s->sep > 0.0 ? sv(0) / s->sep : std::numeric_limits<double>::infinity();
+  s->condition_method = "kronecker-svd";
+  return s->sep > 0.0 ? 1.0 / s->sep : std::numeric_limits<double>::infinity();
+}
+
+// Orders below kLargeOrder: the full equation, with the small (stack) or heap storage.
 template <int MaxN>
 Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
                                              const Eigen::MatrixXd& Q_in,
-                                             const LyapunovOptions& options, bool large,
-                                             bool lapack_schur,
-                                             Eigen::VectorXcd* eigenvalues = nullptr) {
+                                             const LyapunovOptions& options) {
   using K = Kernel<MaxN>;
   using Mat = typename K::Mat;
   const int n = static_cast<int>(A_in.rows());
   const Mat A = A_in;
   const Mat Qs = 0.5 * (Q_in + Q_in.transpose());
-  auto residual = [&](const Mat& X) -> Mat { return K::residual_long(A, X, Qs); };
-  auto residual_symmetric = [&](const Mat& P) -> Mat {
-    if constexpr (MaxN == Eigen::Dynamic) {
-      if (large) return residual_long_dots_symmetric(A, P, Qs);
-    }
-    return K::residual_long_symmetric(A, P, Qs);
-  };
 
   K k;
-  ERMCSI_RETURN_IF_ERROR(k.factor(A_in, large, large && lapack_schur));
-  if (eigenvalues) *eigenvalues = k.eigenvalues();
+  ERMCSI_RETURN_IF_ERROR(k.factor(A_in, false, false));
   Mat X(n, n), dX(n, n);
+  ERMCSI_RETURN_IF_ERROR(k.solve(-Qs, &X));
   LyapunovSolution s;
-  if (large) {
-    // The half solves keep X symmetric in Schur coordinates; the asymmetry left is that of the
-    // back transformation, measured on the first solve, and X is symmetrised before each
-    // residual, which then needs one long-double product instead of two.
-    ERMCSI_RETURN_IF_ERROR(k.solve_symmetric(-Qs, &X));
-    const double xnorm = X.norm();
-    s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
-    X = 0.5 * (X + X.transpose()).eval();
-    for (int step = 0; step < options.refinement_steps; ++step) {
-      ERMCSI_RETURN_IF_ERROR(k.solve_symmetric(-residual_symmetric(X), &dX));
-      X += 0.5 * (dX + dX.transpose());
-      s.refinement_steps = step + 1;
-    }
-  } else {
-    ERMCSI_RETURN_IF_ERROR(k.solve(-Qs, &X));
-    for (int step = 0; step < options.refinement_steps; ++step) {
-      ERMCSI_RETURN_IF_ERROR(k.solve(-residual(X), &dX));
-      X += dX;
-      s.refinement_steps = step + 1;
-    }
-    const double xnorm = X.norm();
-    s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
+  for (int step = 0; step < options.refinement_steps; ++step) {
+    ERMCSI_RETURN_IF_ERROR(k.solve(-K::residual_long(A, X, Qs), &dX));
+    X += dX;
+    s.refinement_steps = step + 1;
   }
+  const double xnorm = X.norm();
+  s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
   const Mat P = 0.5 * (X + X.transpose());
   s.P = P;
-  s.residual = residual_symmetric(P).norm();
+  s.residual = K::residual_long_symmetric(A, P, Qs).norm();
   const double pnorm = P.norm();
   const double denom = 2.0 * A.norm() * pnorm + Qs.norm();
   s.relative_residual = denom > 0.0 ? s.residual / denom : 0.0;
 
   double inverse_norm = 0.0;
   if (n <= options.kronecker_max_order) {
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(kronecker_operator(A_in));
-    const Eigen::VectorXd sv = svd.singularValues();
-    s.sep = sv(sv.size() - 1);
-    s.kronecker_condition = s.sep > 0.0 ? sv(0) / s.sep : std::numeric_limits<double>::infinity();
-    s.condition_method = "kronecker-svd";
-    inverse_norm = s.sep > 0.0 ? 1.0 / s.sep : std::numeric_limits<double>::infinity();
+    inverse_norm = condition_exact(A_in, &s);
   } else {
-    auto est = large ? k.estimate_inverse_norm1_symmetric() : k.estimate_inverse_norm1();
+    auto est = k.estimate_inverse_norm1();
+    if (!est) return est.error();
+    inverse_norm = *est;
+    s.sep = inverse_norm > 0.0 ? 1.0 / inverse_norm : 0.0;
+    s.condition_method = "1-norm estimate";
+  }
+  s.condition = pnorm > 0.0 ? inverse_norm * denom / pnorm : inverse_norm * 2.0 * A.norm();
+  return s;
+}
+
+// Up to this order the large path keeps its factors and workspaces per thread between calls
+// (about 1 MB at n = 128): allocating and freeing them on every call made glibc return the heap
+// top to the kernel and fault it back in on the next call, 0.6 ms of a 2.1 ms 60x60 solve.
+constexpr int kCachedOrder = 128;
+
+// Orders from kLargeOrder on: the symmetric half solves on heap storage (see Kernel).
+Expected<LyapunovSolution> solve_large(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q,
+                                       const LyapunovOptions& options, bool lapack_schur,
+                                       Eigen::VectorXcd* eigenvalues) {
+  using K = Kernel<Eigen::Dynamic>;
+  const int n = static_cast<int>(A.rows());
+  std::unique_ptr<K> owned;
+  K* kp = nullptr;
+  if (n <= kCachedOrder) {
+    thread_local K cached;
+    kp = &cached;
+  } else {
+    owned = std::make_unique<K>();
+    kp = owned.get();
+  }
+  K& k = *kp;
+  ERMCSI_RETURN_IF_ERROR(k.factor(A, true, lapack_schur));
+  if (eigenvalues) *eigenvalues = k.eigenvalues();
+  // The half solves keep X symmetric in Schur coordinates; the asymmetry left is that of the
+  // back transformation, measured on the first solve, and X is symmetrised before each
+  // residual, which then needs one long-double product instead of two.
+  Eigen::MatrixXd &X = k.wX, &dX = k.wdX, &R = k.wR, &Qs = k.wQ;
+  Qs = 0.5 * (Q + Q.transpose());
+  R = -Qs;
+  ERMCSI_RETURN_IF_ERROR(k.solve_symmetric(R, &X));
+  LyapunovSolution s;
+  const double xnorm = X.norm();
+  s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < j; ++i) X(i, j) = X(j, i) = 0.5 * (X(i, j) + X(j, i));
+  for (int step = 0; step < options.refinement_steps; ++step) {
+    residual_long_dots_symmetric(A, X, Qs, &R);
+    R *= -1.0;
+    ERMCSI_RETURN_IF_ERROR(k.solve_symmetric(R, &dX));
+    X += 0.5 * (dX + dX.transpose());  // stays exactly symmetric
+    s.refinement_steps = step + 1;
+  }
+  s.P = X;
+  residual_long_dots_symmetric(A, X, Qs, &R);
+  s.residual = R.norm();
+  const double pnorm = X.norm();
+  const double denom = 2.0 * A.norm() * pnorm + Qs.norm();
+  s.relative_residual = denom > 0.0 ? s.residual / denom : 0.0;
+
+  double inverse_norm = 0.0;
+  if (n <= options.kronecker_max_order) {
+    inverse_norm = condition_exact(A, &s);
+  } else {
+    auto est = k.estimate_inverse_norm1_symmetric();
     if (!est) return est.error();
     inverse_norm = *est;
     s.sep = inverse_norm > 0.0 ? 1.0 / inverse_norm : 0.0;
@@ -642,10 +692,9 @@ Expected<LyapunovSolution> solve_validated(const Eigen::MatrixXd& A, const Eigen
                                            Eigen::VectorXcd* eigenvalues = nullptr) {
   ERMCSI_RETURN_IF_ERROR(options.Validate());
   ERMCSI_RETURN_IF_ERROR(validate_inputs(A, Q));
-  if (A.rows() <= kSmallOrder) return solve_lyapunov_in<kSmallOrder>(A, Q, options, false, false);
-  const bool large = A.rows() >= kLargeOrder;
-  return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options, large, lapack_schur,
-                                           large ? eigenvalues : nullptr);
+  if (A.rows() <= kSmallOrder) return solve_lyapunov_in<kSmallOrder>(A, Q, options);
+  if (A.rows() < kLargeOrder) return solve_lyapunov_in<Eigen::Dynamic>(A, Q, options);
+  return solve_large(A, Q, options, lapack_schur, eigenvalues);
 }
 
 }  // namespace
