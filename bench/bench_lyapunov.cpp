@@ -1,9 +1,12 @@
 // Time per Lyapunov solve (eq. 14) at the defaults, checks included (residual in long double,
 // symmetry, the 1-norm condition estimate; one refinement step): the 4x4 paper case, the 14x14
-// reference model of a 7-joint arm (Eigen's Schur form, n < 16), 60x60 and 100x100 dense Hurwitz
-// cases (LAPACK's Schur form when linked), and for comparison the exact condition (SVD of the
-// 16x16 Kronecker operator, LyapunovOptions::kronecker_max_order = 16), the 60x60 solve without
-// refinement and the 60x60 solve on Eigen's Schur form (the path without LAPACK).
+// reference model of a 7-joint arm (Eigen's Schur form, the full equation: n < 16), 60x60 and
+// 100x100 dense Hurwitz cases (n >= 16: the symmetric half solves, the symmetric condition
+// estimate, Eigen's Francis QR with inlined reflectors, or LAPACK's Schur form when linked), and
+// for comparison the exact condition (SVD of the 16x16 Kronecker operator,
+// LyapunovOptions::kronecker_max_order = 16), the 60x60 solve without refinement and the 60x60
+// solve on Eigen's algorithm (the path without LAPACK). From n = 16 to 128 the factors and
+// workspaces stay allocated per thread between calls, so these loops measure the steady state.
 // SciPy's solve_continuous_lyapunov on this machine: 19.3 µs (4x4) and 1.22 ms (60x60).
 #include <benchmark/benchmark.h>
 

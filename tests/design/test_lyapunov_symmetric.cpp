@@ -270,3 +270,25 @@ TEST_CASE("lyap n >= 16: eigenvalues from the solver's Schur form match Eigen::E
   CHECK(r->spectral_abscissa == Approx(es.eigenvalues().real().maxCoeff()).epsilon(1e-12));
   CHECK(r->hurwitz == (es.eigenvalues().real().maxCoeff() < 0.0));
 }
+
+TEST_CASE("Lyapunov large path: the per-thread workspaces carry nothing from one call to the next",
+          "[lyapunov]") {
+  // Same inputs, same outputs, bit for bit, whatever was solved in between on this thread: a
+  // different order, a refused (singular) problem, an order above the cached range.
+  const Eigen::MatrixXd A = hurwitz_dense(60, 42);
+  const Eigen::MatrixXd Q = spd(60, 43);
+  auto first = ermcsi::solve_lyapunov(A, Q);
+  REQUIRE(first.ok());
+  REQUIRE(ermcsi::solve_lyapunov(hurwitz_pairs(17, 1), spd(17, 2)).ok());
+  Eigen::MatrixXd S = -2.0 * Eigen::MatrixXd::Identity(20, 20);
+  S(0, 0) = 1.0;
+  S(1, 1) = -1.0;  // λ_0 + λ_1 = 0: singular
+  REQUIRE_FALSE(ermcsi::solve_lyapunov(S, Eigen::MatrixXd::Identity(20, 20)).ok());
+  REQUIRE(ermcsi::solve_lyapunov(hurwitz_dense(130, 5), Eigen::MatrixXd::Identity(130, 130)).ok());
+  auto again = ermcsi::solve_lyapunov(A, Q);
+  REQUIRE(again.ok());
+  CHECK(again->P == first->P);
+  CHECK(again->sep == first->sep);
+  CHECK(again->residual == first->residual);
+  CHECK(again->symmetry_error == first->symmetry_error);
+}
