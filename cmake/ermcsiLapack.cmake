@@ -3,8 +3,10 @@
 # not faster than Eigen's RealSchur compiled at -O3 (n = 60: 1.33 ms reference LAPACK 3.11,
 # 1.07 ms ATLAS, about 0.85-1.2 ms OpenBLAS 0.3.21, against Eigen's 0.85 ms; the numbers in
 # src/design/lyapunov.cpp at kLargeOrder); it stays for a faster LAPACK (an optimised dlahqr) and
-# as the tested second factorisation. Without it the solver uses Eigen's Schur form at every
-# order, with the same results to rounding.
+# as the tested second factorisation. Those timings predate src/design/francis_schur.cpp, the
+# default from order 16 on (Eigen's RealSchur algorithm with its reflectors inlined, about half
+# RealSchur's instructions at n = 60), which widens the gap. Without LAPACK the solver uses
+# Eigen's algorithm at every order, with the same results to rounding.
 #
 # Result: ERMCSI_LAPACK_FOUND (ON: the design stage links LAPACK::LAPACK privately and is compiled
 # with ERMCSI_HAVE_LAPACK).
@@ -31,6 +33,6 @@ elseif(ERMCSI_WITH_LAPACK)
   message(STATUS "Lyapunov solver: Eigen's real Schur form at every order (LAPACK not found; "
                  "install liblapack-dev)")
 else()
-  message(STATUS "Lyapunov solver: Eigen's real Schur form at every order (ERMCSI_WITH_LAPACK=OFF, "
-                 "the default: LAPACK's is not faster)")
+  message(STATUS "Lyapunov solver: Eigen's real Schur algorithm at every order, inlined from "
+                 "order 16 on (ERMCSI_WITH_LAPACK=OFF, the default: LAPACK's is not faster)")
 endif()

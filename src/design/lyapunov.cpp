@@ -37,7 +37,9 @@ constexpr int kSmallOrder = 8;
 // LAPACK is off by default because it is not faster here: Schur form alone, -O3, one process,
 // n = 16 / 60 / 100: Eigen's RealSchur 30 µs / 0.85 ms / 4.9 ms, dgehrd + dorghr + dhseqr with
 // reference LAPACK 3.11 34 µs / 1.33 ms / 6.2 ms, with ATLAS 52 µs / 1.07 ms / 5.3 ms (OpenBLAS
-// 0.3.21 about Eigen's speed); all run the same double-shift QR (dlahqr below n = 75).
+// 0.3.21 about Eigen's speed); all run the same double-shift QR (dlahqr below n = 75). The
+// default large path now takes the form from francis_schur.cpp (Eigen's algorithm with the
+// reflectors inlined: 8.9 M instructions at n = 60 against RealSchur's 16.5 M), faster still.
 constexpr int kLargeOrder = 16;
 
 // AᵀP + PA + Q in long double for a symmetric P, rounded once, into R: PA = (AᵀP)ᵀ, so
