@@ -275,23 +275,37 @@ void ClosedLoopRun::plant_jacobian(Eigen::Map<Eigen::MatrixXd>& J) {
           (acc_[static_cast<size_t>(i)] - acc2_[static_cast<size_t>(i)]) / (2.0 * h);
   }
   dyn_->mass_matrix(q_.data(), M_.data());
-  Eigen::MatrixXd G = M_.inverse();  // then M⁻¹ diag(sat'); as the paper runs always did
-  for (int i = 0; i < m; ++i) G.col(i) *= sat_[static_cast<size_t>(i)];
-  const Eigen::MatrixXd Gx = G * cj_.du_dxmeas, Gb = G * cj_.du_dxbar, Gc = G * cj_.du_dc;
+  // Into members, so that the products reuse their storage (the same products, the same values).
+  G_ = M_.inverse();  // then M⁻¹ diag(sat'); as the paper runs always did
+  for (int i = 0; i < m; ++i) G_.col(i) *= sat_[static_cast<size_t>(i)];
+  Gx_.noalias() = G_ * cj_.du_dxmeas;
+  Gb_.noalias() = G_ * cj_.du_dxbar;
+  Gc_.noalias() = G_ * cj_.du_dc;
   for (int i = 0; i < m; ++i) {
     for (int k = 0; k < model->mn; ++k) {
-      J(L.dtheta(i), k) += Gx(i, k);
-      J(L.dtheta(i), L.reference_offset() + k) += Gb(i, k);
+      J(L.dtheta(i), k) += Gx_(i, k);
+      J(L.dtheta(i), L.reference_offset() + k) += Gb_(i, k);
     }
     for (int k = 0; k < L.controller_size(); ++k)
-      J(L.dtheta(i), L.controller_state(k)) += Gc(i, k);
+      J(L.dtheta(i), L.controller_state(k)) += Gc_(i, k);
   }
+}
+
+// The plant rows are accumulated into, so they start at zero; of the other rows only what
+// jacobian() does not assign is zeroed: at 6 joints the controller's ∂ċ/∂c block is 85 % of J.
+void ClosedLoopRun::zero_unassigned(Eigen::Map<Eigen::MatrixXd>& J) const {
+  const StateLayout& L = model->layout;
+  const int ro = L.reference_offset(), co = L.controller_offset(), ny = model->ny;
+  J.topRows(ro).setZero();
+  J.block(ro, 0, co - ro, ro).setZero();
+  J.block(ro, co, co - ro, ny - co).setZero();
+  if (holding_) J.block(co, 0, ny - co, model->mn).setZero();
 }
 
 void ClosedLoopRun::jacobian(double t, const double* y, Eigen::Map<Eigen::MatrixXd> J) {
   const StateLayout& L = model->layout;
   const int m = model->m, nr = L.reference_size(), nc = L.controller_size();
-  J.setZero();
+  zero_unassigned(J);
   measure(y, xm_.data());
   reference(t, r_.data());
   ControllerSignals s{xm_.data(), y + L.reference_offset(), r_.data()};

@@ -92,6 +92,8 @@ class ClosedLoopRun {
   }
   /// The arm rows of ∂f/∂y at the q_, v_, ua_, sat_ that jacobian() has just set.
   void plant_jacobian(Eigen::Map<Eigen::MatrixXd>& J);
+  /// Zeroes the entries of J that jacobian() adds to or leaves alone.
+  void zero_unassigned(Eigen::Map<Eigen::MatrixXd>& J) const;
   long noise_k_ = 0;
   std::unique_ptr<RobotDynamics> dyn_;
   std::vector<double> r_seg_;
@@ -99,7 +101,7 @@ class ClosedLoopRun {
   bool holding_ = false;
   std::vector<double> held_x_, held_u_;
   std::vector<double> xm_, r_, u_, ua_, acc_, acc2_, q_, v_, sat_;
-  Eigen::MatrixXd M_;
+  Eigen::MatrixXd M_, G_, Gx_, Gb_, Gc_;  // mass matrix, M⁻¹ diag(sat'), G ∂u/∂(x, x̄, c)
   ControllerJacobian cj_;
   bool locked_ = false;
   std::vector<int> branch_;       ///< per joint, −1 / 0 / +1

@@ -172,59 +172,62 @@ class GainController final : public Controller {
     }
   }
 
+  // Derivatives are taken w.r.t. v = [x_PE, ξ, x_meas] and mapped to (x_meas, x̄, c) as they are
+  // accumulated: the x_PE columns go to ∂/∂x̄, the ξ columns to the first nξ controller-state
+  // columns, the x_meas columns to ∂/∂x_meas (which then gets −∂/∂x_PE added). Written straight
+  // into `jac`, whose matrices keep their storage from call to call: the dense v-matrices and
+  // their copies were most of the cost of a Jacobian. Every entry sees the same operations in
+  // the same order as in a v-matrix, so the values are the same.
   void jacobian(const ControllerSignals& s, const double* c,
                 ControllerJacobian* jac) const override {
-    // Derivatives are taken w.r.t. v = [x_PE, ξ, x_meas] and then mapped to (x_meas, x̄, c).
-    const int nv = 2 * mn_ + nxi_;
-    Eigen::VectorXd xpe(mn_);
+    VecS xpe(mn_), y(m_);
     for (int k = 0; k < mn_; ++k) xpe(k) = s.x_bar[k] - s.x_meas[k];
-    const Eigen::VectorXd y = CE_ * xpe;
-    Eigen::MatrixXd dy = Eigen::MatrixXd::Zero(m_, nv);  // ∂y/∂v
-    dy.leftCols(mn_) = CE_;
-    Eigen::MatrixXd du = Eigen::MatrixXd::Zero(m_, nv);
-    Eigen::MatrixXd dcv = Eigen::MatrixXd::Zero(nc_, nv);  // ∂ċ/∂v
-    Eigen::MatrixXd duc = Eigen::MatrixXd::Zero(m_, nc_);
-    Eigen::MatrixXd dcc = Eigen::MatrixXd::Zero(nc_, nc_);
+    output_error(xpe.data(), y.data());
+    for (Eigen::MatrixXd* M : {&jac->du_dxbar, &jac->du_dxmeas}) M->setZero(m_, mn_);
+    jac->du_dc.setZero(m_, nc_);
+    for (Eigen::MatrixXd* M : {&jac->dc_dxbar, &jac->dc_dxmeas}) M->setZero(nc_, mn_);
+    jac->dc_dc.setZero(nc_, nc_);
     for (const GainBlock& b : blocks_) {
       const double* sv = source(b.source, s, c, xpe.data());
-      const int col = source_column(b.source);  // first column of s in v, or -1 for r
+      // ∂s_j/∂v is the unit vector of v-column col + j: its entries of ∂u/∂v and ∂ċ/∂v.
+      Eigen::MatrixXd* du_s = nullptr;
+      Eigen::MatrixXd* dc_s = nullptr;
+      int col = 0;
+      source_target(b.source, jac, &du_s, &dc_s, &col);
       double s2 = 0.0;
       for (int j = 0; j < b.sdim; ++j) s2 += sv[j] * sv[j];
       for (int i = 0; i < m_; ++i) {
-        // ∂u_i/∂v = Σ_j (K_ij + D y_i s_j) ∂s_j/∂v + D |s|² ∂y_i/∂v
-        du.row(i) += b.D * s2 * dy.row(i);
+        // ∂u_i/∂v = Σ_j (K_ij + D y_i s_j) ∂s_j/∂v + D |s|² ∂y_i/∂v, ∂y_i/∂v = [C_E row i, 0, 0]
+        const double ds = b.D * s2;
+        for (int k = 0; k < mn_; ++k) jac->du_dxbar(i, k) += ds * CE_(i, k);
         for (int j = 0; j < b.sdim; ++j) {
           const int idx = b.offset + (i * b.sdim + j) * b.k;
           double K = b.D * y(i) * sv[j];
           for (int l = 0; l < b.k; ++l) K += b.C(l) * c[idx + l];
-          if (col >= 0) du(i, col + j) += K + b.D * y(i) * sv[j];
+          if (du_s) (*du_s)(i, col + j) += K + b.D * y(i) * sv[j];
           for (int l = 0; l < b.k; ++l) {
-            duc(i, idx + l) = b.C(l) * sv[j];
+            const int row = idx + l;
+            jac->du_dc(i, row) = b.C(l) * sv[j];
             // ∂ż/∂v = B (s_j ∂y_i/∂v + y_i ∂s_j/∂v), ∂ż/∂z = A
-            dcv.row(idx + l) += b.B(l) * sv[j] * dy.row(i);
-            if (col >= 0) dcv(idx + l, col + j) += b.B(l) * y(i);
-            for (int q = 0; q < b.k; ++q) dcc(idx + l, idx + q) = b.A(l, q);
+            const double bs = b.B(l) * sv[j];
+            for (int k = 0; k < mn_; ++k) jac->dc_dxbar(row, k) += bs * CE_(i, k);
+            if (dc_s) (*dc_s)(row, col + j) += b.B(l) * y(i);
+            for (int q = 0; q < b.k; ++q) jac->dc_dc(row, idx + q) = b.A(l, q);
           }
         }
       }
     }
     if (xi_ == Xi::kFiltered) {
       for (int k = 0; k < mn_; ++k) {
-        dcv(k, k) = 1.0;
-        dcc(k, k) = -eps0_;
+        jac->dc_dxbar(k, k) = 1.0;
+        jac->dc_dc(k, k) += -eps0_;
       }
     } else if (xi_ == Xi::kIntegral) {
-      for (int i = 0; i < m_; ++i) dcv(i, 2 * i) = 1.0;
+      for (int i = 0; i < m_; ++i) jac->dc_dxbar(i, 2 * i) = 1.0;
     }
-    // ∂/∂ξ columns of v are controller-state columns 0..nξ.
-    duc.leftCols(nxi_) += du.middleCols(mn_, nxi_);
-    dcc.leftCols(nxi_) += dcv.middleCols(mn_, nxi_);
-    jac->du_dxbar = du.leftCols(mn_);
-    jac->du_dxmeas = -du.leftCols(mn_) + du.rightCols(mn_);
-    jac->du_dc = duc;
-    jac->dc_dxbar = dcv.leftCols(mn_);
-    jac->dc_dxmeas = -dcv.leftCols(mn_) + dcv.rightCols(mn_);
-    jac->dc_dc = dcc;
+    // x_PE = x̄ − x_meas.
+    jac->du_dxmeas = -jac->du_dxbar + jac->du_dxmeas;
+    jac->dc_dxmeas = -jac->dc_dxbar + jac->dc_dxmeas;
   }
 
   std::vector<GainMatrix> gains(const ControllerSignals& s, const double* c) const override {
@@ -300,14 +303,17 @@ class GainController final : public Controller {
     }
     return xpe;
   }
-  int source_column(Source src) const {
+  // Where ∂/∂s of a gain block's source lands in `jac`: the matrices for u and ċ and the first
+  // column; none for r, which is not a state.
+  void source_target(Source src, ControllerJacobian* jac, Eigen::MatrixXd** du,
+                     Eigen::MatrixXd** dc, int* col) const {
+    *col = 0;
     switch (src) {
-      case Source::kXpe: return 0;
-      case Source::kXi: return mn_;
-      case Source::kXmeas: return mn_ + nxi_;
-      case Source::kR: return -1;
+      case Source::kXpe: *du = &jac->du_dxbar; *dc = &jac->dc_dxbar; return;
+      case Source::kXi: *du = &jac->du_dc; *dc = &jac->dc_dc; return;
+      case Source::kXmeas: *du = &jac->du_dxmeas; *dc = &jac->dc_dxmeas; return;
+      case Source::kR: *du = *dc = nullptr; return;
     }
-    return -1;
   }
 
   std::string name_;
