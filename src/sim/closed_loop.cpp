@@ -426,13 +426,28 @@ void MetricsAccumulator::step(ClosedLoopRun& run, double t, const double* y) {
   std::swap(left_, right_);
 }
 
+void MetricsAccumulator::reserve(long samples) {
+  if (!traj_ || samples <= 0) return;
+  // Capped: a long run that diverges early should not hold memory for all of its grid (beyond
+  // the cap the vectors grow as usual).
+  const size_t n = static_cast<size_t>(std::min(samples, 1L << 20));
+  traj_->t.reserve(n);
+  for (std::vector<Eigen::VectorXd>* v : {&traj_->r, &traj_->theta_bar, &traj_->theta,
+                                          &traj_->dtheta, &traj_->u_cmd, &traj_->u})
+    v->reserve(n);
+  if (m_.has_gains)
+    for (std::vector<Eigen::VectorXd>* v : {&traj_->kp, &traj_->kf, &traj_->kf_dynamic})
+      v->reserve(n);
+}
+
 void MetricsAccumulator::sample(ClosedLoopRun& run, double t, const double* y) {
   const StateLayout& L = model_.layout;
-  const int m = model_.m;
   run.measure(y, xm_.data());
   run.reference(t, r_.data());
   ControllerSignals s{xm_.data(), y + L.reference_offset(), r_.data()};
-  std::vector<GainMatrix> g = model_.controller->gains(s, y + L.controller_offset());
+  // Into a member: the gain matrices keep their storage from sample to sample.
+  std::vector<GainMatrix>& g = gains_;
+  model_.controller->gains_into(s, y + L.controller_offset(), &g);
   if (g.size() >= 2) {
     const double kp = g[0].full.norm(), kf = g[1].full.norm();
     m_.kp_norm_max = std::max(m_.kp_norm_max, kp);
@@ -443,35 +458,37 @@ void MetricsAccumulator::sample(ClosedLoopRun& run, double t, const double* y) {
       slope_y_.push_back(kf);
     }
   }
-  if (!traj_) return;
+  if (traj_) record(run, t, y);
+}
+
+void MetricsAccumulator::record(ClosedLoopRun& run, double t, const double* y) {
+  const StateLayout& L = model_.layout;
+  const int m = model_.m;
   run.command(t, y, u_.data());
   traj_->t.push_back(t);
-  Eigen::VectorXd r(m), tb(m), th(m), dth(m), uc(m), ua(m);
-  for (int i = 0; i < m; ++i) {
-    const size_t I = static_cast<size_t>(i);
-    r(i) = model_.reference.value(i, t);
-    tb(i) = y[L.reference_state(i, 0)];
-    th(i) = y[L.theta(i)];
-    dth(i) = y[L.dtheta(i)];
-    uc(i) = u_[I];
-    ua(i) = std::clamp(u_[I], -model_.limits[I], model_.limits[I]);
-  }
-  traj_->r.push_back(r);
-  traj_->theta_bar.push_back(tb);
-  traj_->theta.push_back(th);
-  traj_->dtheta.push_back(dth);
-  traj_->u_cmd.push_back(uc);
-  traj_->u.push_back(ua);
+  // Each sample is one vector per signal (Trajectory's layout), built in place.
+  const auto per_joint = [&](std::vector<Eigen::VectorXd>& series, const auto& value) {
+    Eigen::VectorXd& v = series.emplace_back(m);
+    for (int i = 0; i < m; ++i) v(i) = value(i, static_cast<size_t>(i));
+  };
+  per_joint(traj_->r, [&](int i, size_t) { return model_.reference.value(i, t); });
+  per_joint(traj_->theta_bar, [&](int i, size_t) { return y[L.reference_state(i, 0)]; });
+  per_joint(traj_->theta, [&](int i, size_t) { return y[L.theta(i)]; });
+  per_joint(traj_->dtheta, [&](int i, size_t) { return y[L.dtheta(i)]; });
+  per_joint(traj_->u_cmd, [&](int, size_t I) { return u_[I]; });
+  per_joint(traj_->u, [&](int, size_t I) {
+    return std::clamp(u_[I], -model_.limits[I], model_.limits[I]);
+  });
+  const std::vector<GainMatrix>& g = gains_;
   if (g.size() >= 2) {
-    const auto flat = [](const Eigen::MatrixXd& M) {
-      Eigen::VectorXd v(M.size());
+    const auto flat = [](std::vector<Eigen::VectorXd>& series, const Eigen::MatrixXd& M) {
+      Eigen::VectorXd& v = series.emplace_back(M.size());
       for (Eigen::Index i = 0, k = 0; i < M.rows(); ++i)
         for (Eigen::Index j = 0; j < M.cols(); ++j) v(k++) = M(i, j);
-      return v;
     };
-    traj_->kp.push_back(flat(g[0].full));
-    traj_->kf.push_back(flat(g[1].full));
-    traj_->kf_dynamic.push_back(flat(g[1].dynamic));
+    flat(traj_->kp, g[0].full);
+    flat(traj_->kf, g[1].full);
+    flat(traj_->kf_dynamic, g[1].dynamic);
     traj_->kp_rows = static_cast<int>(g[0].full.rows());
     traj_->kp_cols = static_cast<int>(g[0].full.cols());
     traj_->kf_rows = static_cast<int>(g[1].full.rows());
@@ -484,7 +501,8 @@ Metrics MetricsAccumulator::finish(ClosedLoopRun& run, const double* y) {
   run.measure(y, xm_.data());
   run.reference(model_.duration, r_.data());
   ControllerSignals s{xm_.data(), y + L.reference_offset(), r_.data()};
-  std::vector<GainMatrix> g = model_.controller->gains(s, y + L.controller_offset());
+  std::vector<GainMatrix>& g = gains_;
+  model_.controller->gains_into(s, y + L.controller_offset(), &g);
   if (g.size() >= 2) {
     m_.kp_norm_final = g[0].full.norm();
     m_.kf_norm_final = g[1].full.norm();

@@ -124,6 +124,8 @@ class MetricsAccumulator {
   void begin_segment(ClosedLoopRun& run, double t, const double* y);
   /// An accepted step ending at (t, y): integrals over the step, peaks and sink at its end.
   void step(ClosedLoopRun& run, double t, const double* y);
+  /// Room for `samples` output-grid samples in the trajectory (none without one).
+  void reserve(long samples);
   /// An output-grid sample: gain norms, slope data, the trajectory.
   void sample(ClosedLoopRun& run, double t, const double* y);
   Metrics finish(ClosedLoopRun& run, const double* y);
@@ -135,6 +137,8 @@ class MetricsAccumulator {
     std::vector<double> abs_e, dabs_e, e2, de2, effort, saturated, outside;
   };
   void evaluate(ClosedLoopRun& run, double t, const double* y, Point* p);
+  /// The trajectory's sample at (t, y), with the gains sample() has just put in gains_.
+  void record(ClosedLoopRun& run, double t, const double* y);
   void peaks(const Point& p, const double* y);
   /// How far θ_i lies outside its position limits, rad (0 inside).
   double position_excess(int i, const double* y) const;
@@ -146,6 +150,7 @@ class MetricsAccumulator {
   std::vector<ActuatorChatter> chatter_;  // per joint: torque variation and limit switches
   std::vector<double> slope_t_, slope_y_;
   std::vector<double> u_, r_, xm_;
+  std::vector<GainMatrix> gains_;  // the controller's gains at the last sample
 };
 
 }  // namespace ermcsi

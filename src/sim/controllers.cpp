@@ -231,16 +231,24 @@ class GainController final : public Controller {
   }
 
   std::vector<GainMatrix> gains(const ControllerSignals& s, const double* c) const override {
+    std::vector<GainMatrix> out;
+    gains_into(s, c, &out);
+    return out;
+  }
+
+  void gains_into(const ControllerSignals& s, const double* c,
+                  std::vector<GainMatrix>* out) const override {
     VecS xpe(mn_), y(m_);
     for (int k = 0; k < mn_; ++k) xpe(k) = s.x_bar[k] - s.x_meas[k];
     y.noalias() = CE_ * xpe;
-    std::vector<GainMatrix> out;
-    for (const GainBlock& b : blocks_) {
+    out->resize(blocks_.size());
+    for (size_t n = 0; n < blocks_.size(); ++n) {
+      const GainBlock& b = blocks_[n];
       const double* sv = source(b.source, s, c, xpe.data());
-      GainMatrix g;
+      GainMatrix& g = (*out)[n];
       g.name = b.name;
-      g.full = Eigen::MatrixXd::Zero(m_, b.sdim);
-      g.dynamic = Eigen::MatrixXd::Zero(m_, b.sdim);
+      g.full.resize(m_, b.sdim);
+      g.dynamic.resize(m_, b.sdim);
       for (int i = 0; i < m_; ++i)
         for (int j = 0; j < b.sdim; ++j) {
           const int idx = b.offset + (i * b.sdim + j) * b.k;
@@ -249,9 +257,7 @@ class GainController final : public Controller {
           g.dynamic(i, j) = K;
           g.full(i, j) = K + b.D * y(i) * sv[j];
         }
-      out.push_back(std::move(g));
     }
-    return out;
   }
 
  private:

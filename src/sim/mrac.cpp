@@ -130,6 +130,13 @@ class MracController final : public Controller {
     return g;
   }
 
+  void gains_into(const ControllerSignals& s, const double* c,
+                  std::vector<GainMatrix>* out) const override {
+    delta_->gains_into(s, c, out);
+    (*out)[0].full -= g_.K;
+    (*out)[1].full += g_.K_r;
+  }
+
  private:
   std::shared_ptr<const Controller> delta_;
   MracNominalGains g_;

@@ -254,6 +254,7 @@ Status integrate(const ClosedLoopModel& model, const SimulatorOptions& opt,
   result->residuals.assign(static_cast<size_t>(m * nres), 0.0);
 
   MetricsAccumulator acc(model, opt.record_trajectory ? &result->trajectory : nullptr);
+  acc.reserve(out.count);
   if (theta_grid) theta_grid->clear();
   std::vector<double> ytmp(static_cast<size_t>(ny));
   N_Vector vtmp = s.tmp;

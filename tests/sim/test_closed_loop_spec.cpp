@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "ermcsi/core/limits.h"
 #include "ermcsi/robot/urdf_robot.h"
@@ -247,4 +248,37 @@ TEST_CASE("closed-loop Jacobian of the PUMA 560 (KDL) matches central difference
   std::vector<double> y(static_cast<size_t>(model->ny));
   for (size_t i = 0; i < y.size(); ++i) y[i] = 0.05 * std::sin(0.3 + 1.3 * static_cast<double>(i));
   CHECK(jacobian_mismatch(cl, 2.5, y) < 1e-5);
+}
+
+TEST_CASE("the closed-loop Jacobian sets every entry, whatever the storage held",
+          "[sim][closed-loop]") {
+  // CVODE hands jacobian() storage with the previous Jacobian (or garbage) in it; only the
+  // entries the Jacobian adds to or never assigns are zeroed, so NaN-filled storage must give
+  // exactly the Jacobian written into zeros. Continuous and sampled-data (held u: the ∂ċ/∂x_meas
+  // block is zero then) loops, gain and PID controllers.
+  for (ControllerKind kind : {ControllerKind::kType2, ControllerKind::kMcs, ControllerKind::kPid})
+    for (double rate : {0.0, 1000.0}) {
+      INFO(to_string(kind) << ", sample rate " << rate);
+      const ClosedLoopSpec spec = paper_spec("paper-normal", 1.0, kind);
+      SimulatorOptions opt;
+      opt.sample_rate = rate;
+      auto model = ClosedLoopModel::build(spec, opt);
+      REQUIRE(model.ok());
+      ClosedLoopRun run(*model);
+      const int n = model->ny;
+      std::vector<double> y(static_cast<size_t>(n));
+      model->initial_state(y.data());
+      for (int k = 0; k < n; ++k) y[static_cast<size_t>(k)] += 0.01 * std::sin(1.0 + k);
+      run.begin_segment(0.0, 1e-3, y.data());
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      Eigen::MatrixXd stale = Eigen::MatrixXd::Constant(n, n, nan);
+      for (int point = 0; point < 2; ++point) {
+        for (int k = 0; k < n; ++k) y[static_cast<size_t>(k)] += 1e-3 * std::cos(2.0 + k);
+        Eigen::MatrixXd zeroed = Eigen::MatrixXd::Zero(n, n);
+        run.jacobian(1e-4, y.data(), Eigen::Map<Eigen::MatrixXd>(zeroed.data(), n, n));
+        run.jacobian(1e-4, y.data(), Eigen::Map<Eigen::MatrixXd>(stale.data(), n, n));
+        CHECK(stale.allFinite());
+        CHECK(stale == zeroed);  // exact: the same bits
+      }
+    }
 }

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <random>
 
 #include "ermcsi/sim/controllers.h"
@@ -137,4 +139,62 @@ TEST_CASE("controller specs are validated", "[sim][controllers]") {
   s.kp = {1.0};
   CHECK(s.Validate(2).message().find("kp") != std::string::npos);
   CHECK(parse_controller_kind("typo", "--controller").message().find("--controller") == 0);
+}
+
+TEST_CASE("jacobian() and gains_into() reuse the caller's storage to the same bits",
+          "[sim][controllers]") {
+  // The simulator keeps one ControllerJacobian and one gain vector per run: what an earlier call
+  // (another point, other sizes, NaN) left there must not leak into the next result.
+  std::vector<std::shared_ptr<const Controller>> all;
+  for (ControllerKind kind : {ControllerKind::kType1, ControllerKind::kType2,
+                              ControllerKind::kErMcsi, ControllerKind::kMcs, ControllerKind::kPid}) {
+    auto c = make_controller(ControllerSpec::paper(kind), paper_ce(), {30.0, 11.0});
+    REQUIRE(c.ok());
+    all.push_back(*c);
+  }
+  MracNominalGains ng;
+  ng.K = Eigen::MatrixXd::Constant(2, 4, 0.5);
+  ng.K_r = Eigen::MatrixXd::Identity(2, 2);
+  auto mrac = make_mrac_controller(ControllerSpec::paper(ControllerKind::kMrac), paper_ce(), ng);
+  REQUIRE(mrac.ok());
+  all.push_back(*mrac);
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> U(-0.5, 0.5);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto same = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() && a == b;  // exact: same bits wanted
+  };
+  for (const auto& c : all) {
+    INFO(c->name());
+    const int nc = c->num_states();
+    std::vector<double> xm(4), xb(4), r(2), st(static_cast<size_t>(nc));
+    ControllerSignals s{xm.data(), xb.data(), r.data()};
+    ControllerJacobian reused;
+    for (Eigen::MatrixXd* M : {&reused.du_dxmeas, &reused.du_dxbar, &reused.du_dc,
+                               &reused.dc_dxmeas, &reused.dc_dxbar, &reused.dc_dc})
+      *M = Eigen::MatrixXd::Constant(3, 5, nan);
+    std::vector<GainMatrix> g_reused(3, GainMatrix{"x", Eigen::MatrixXd::Constant(7, 1, nan),
+                                                   Eigen::MatrixXd::Constant(1, 7, nan)});
+    for (int point = 0; point < 3; ++point) {
+      for (auto* v : {&xm, &xb, &r, &st})
+        for (double& x : *v) x = U(gen);
+      ControllerJacobian fresh;
+      c->jacobian(s, st.data(), &fresh);
+      c->jacobian(s, st.data(), &reused);
+      CHECK(same(reused.du_dxmeas, fresh.du_dxmeas));
+      CHECK(same(reused.du_dxbar, fresh.du_dxbar));
+      CHECK(same(reused.du_dc, fresh.du_dc));
+      CHECK(same(reused.dc_dxmeas, fresh.dc_dxmeas));
+      CHECK(same(reused.dc_dxbar, fresh.dc_dxbar));
+      CHECK(same(reused.dc_dc, fresh.dc_dc));
+      const std::vector<GainMatrix> g = c->gains(s, st.data());
+      c->gains_into(s, st.data(), &g_reused);
+      REQUIRE(g_reused.size() == g.size());
+      for (size_t k = 0; k < g.size(); ++k) {
+        CHECK(g_reused[k].name == g[k].name);
+        CHECK(same(g_reused[k].full, g[k].full));
+        CHECK(same(g_reused[k].dynamic, g[k].dynamic));
+      }
+    }
+  }
 }

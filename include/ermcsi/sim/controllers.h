@@ -140,6 +140,12 @@ class Controller {
   /// The adaptive gains at (s, c): index 0 is "K_P"-like (on x_PE or x), index 1 "K_F"-like
   /// (on x_FE, x_I or r). Empty for PID.
   virtual std::vector<GainMatrix> gains(const ControllerSignals& s, const double* c) const = 0;
+  /// gains(s, c) written into `out`, whose matrices may keep their storage from an earlier call
+  /// (the simulator samples the gains every 1 ms). Same values as gains().
+  virtual void gains_into(const ControllerSignals& s, const double* c,
+                          std::vector<GainMatrix>* out) const {
+    *out = gains(s, c);
+  }
 };
 
 /// Builds the controller for `spec` with compensator C_E (m x mn, eq. (15)/(20)) and the torque
