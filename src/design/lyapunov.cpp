@@ -70,6 +70,37 @@ void residual_long_dots_symmetric(const Eigen::MatrixXd& A, const Eigen::MatrixX
     }
 }
 
+// The last refinement step's update X⁺ = fl(X + D), D = (dX + dXᵀ)/2 (the same X⁺ as
+// X += D), with R taken from R(X) = AᵀX + XA + Q (the long-double residual the step solved
+// against, rounded once) to R(X⁺) without a second long-double pass. TwoSum (Knuth) gives each
+// sum's rounding error δ exactly, X⁺ = X + D − δ, so R(X⁺) = R(X) + L(E) with L(E) = AᵀE + EA
+// and E = D − δ. E is the refinement correction, near u‖X‖·cond, so L(E) formed in double (one
+// blocked Eigen product, ~25 µs at n = 60 against ~125 µs for the x87 pass) is off by about
+// 2(n + 3)u‖A‖‖E‖, far below the residual of X⁺ itself (about u‖A‖‖X‖). Returns that bound plus
+// the rounding of R(X), 2u‖R(X)‖ (Frobenius), so the caller can fall back to the long-double
+// pass when the shortcut is not accurate enough. dX is consumed (its storage then holds AᵀE),
+// E is a workspace; R stays exactly symmetric.
+double refine_update_with_residual(const Eigen::MatrixXd& A, Eigen::MatrixXd* dX,
+                                   Eigen::MatrixXd* X, Eigen::MatrixXd* R, Eigen::MatrixXd* E) {
+  const int n = static_cast<int>(A.rows());
+  E->resize(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) {
+      const double x = (*X)(i, j), d = 0.5 * ((*dX)(i, j) + (*dX)(j, i));
+      const double xn = x + d, z = xn - x;
+      const double delta = (x - (xn - z)) + (d - z);
+      (*X)(i, j) = (*X)(j, i) = xn;
+      (*E)(i, j) = (*E)(j, i) = d - delta;
+    }
+  const double u = std::numeric_limits<double>::epsilon() / 2.0;
+  const double bound = 2.0 * (n + 3) * u * A.norm() * E->norm() + 2.0 * u * R->norm();
+  Eigen::MatrixXd& S = *dX;
+  S.noalias() = A.transpose() * (*E);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) (*R)(i, j) = (*R)(j, i) = (*R)(i, j) + (S(i, j) + S(j, i));
+  return bound;
+}
+
 template <int MaxN>
 struct Kernel {
   using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
@@ -91,7 +122,7 @@ struct Kernel {
   // The large path's workspaces (solve_large, estimate_inverse_norm1_symmetric) and, with
   // heap storage, the Hessenberg reduction's: kept with the factors so that a cached Kernel
   // reuses them.
-  Mat wX, wdX, wR, wQ, ex, ey, ez;
+  Mat wX, wdX, wR, wQ, wS, ex, ey, ez;
   std::conditional_t<MaxN == Eigen::Dynamic, Eigen::HessenbergDecomposition<Eigen::MatrixXd>, char>
       hess{};
 
@@ -654,15 +685,24 @@ Expected<LyapunovSolution> solve_large(const Eigen::MatrixXd& A, const Eigen::Ma
   s.symmetry_error = xnorm > 0.0 ? (X - X.transpose()).norm() / xnorm : 0.0;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < j; ++i) X(i, j) = X(j, i) = 0.5 * (X(i, j) + X(j, i));
+  bool have_residual = false;
   for (int step = 0; step < options.refinement_steps; ++step) {
     residual_long_dots_symmetric(A, X, Qs, &R);
     R *= -1.0;
     ERMCSI_RETURN_IF_ERROR(k.solve_symmetric(R, &dX));
-    X += 0.5 * (dX + dX.transpose());  // stays exactly symmetric
     s.refinement_steps = step + 1;
+    if (step + 1 < options.refinement_steps) {
+      X += 0.5 * (dX + dX.transpose());  // stays exactly symmetric
+      continue;
+    }
+    R *= -1.0;  // exact: R(X) again
+    const double bound = refine_update_with_residual(A, &dX, &X, &R, &k.wS);
+    // Keep the shortcut's error under 0.1 % of the residual it reports; otherwise (an
+    // ill-conditioned solve whose correction is not small) the long-double pass.
+    have_residual = bound <= 1e-3 * R.norm();
   }
   s.P = X;
-  residual_long_dots_symmetric(A, X, Qs, &R);
+  if (!have_residual) residual_long_dots_symmetric(A, X, Qs, &R);
   s.residual = R.norm();
   const double pnorm = X.norm();
   const double denom = 2.0 * A.norm() * pnorm + Qs.norm();

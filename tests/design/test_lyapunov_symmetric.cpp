@@ -22,6 +22,25 @@ namespace {
 
 double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
 
+#if defined(__SIZEOF_FLOAT128__)
+__extension__ typedef __float128 Quad;
+
+// ‖AᵀP + PA + Q‖_F in binary128 (113-bit significand, each product of doubles exact): a
+// reference ~2^-49 finer than long double's, so it resolves the large path's residual (about
+// u‖A‖‖P‖) to far better than the 0.2 % asked of it below.
+double residual_quad(const Eigen::MatrixXd& A, const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q) {
+  const int n = static_cast<int>(A.rows());
+  Quad sum2 = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      Quad r = Q(i, j);
+      for (int k = 0; k < n; ++k) r += Quad(A(k, i)) * P(k, j) + Quad(P(i, k)) * A(k, j);
+      sum2 += r * r;
+    }
+  return std::sqrt(static_cast<double>(sum2));
+}
+#endif
+
 // Dense Gaussian A shifted into the left half plane (real and complex eigenvalues), as
 // bench_lyapunov's 60x60 case.
 Eigen::MatrixXd hurwitz_dense(int n, unsigned seed) {
@@ -160,6 +179,41 @@ TEST_CASE("Lyapunov half solve: residual at n = 60 and 100", "[lyapunov]") {
     CHECK(es.eigenvalues().minCoeff() > 0.0);  // A Hurwitz, Q ≻ 0 => P ≻ 0
   }
 }
+
+#if defined(__SIZEOF_FLOAT128__)
+TEST_CASE("Lyapunov large path: the reported residual after 1-3 refinement steps against binary128",
+          "[lyapunov]") {
+  // The last refinement step's residual is formed from the previous one and the correction
+  // (rounding error of the update exact by TwoSum), or by a long-double pass when that is not
+  // accurate to 0.1 %; both must match the binary128 residual. The near-singular case (an
+  // eigenvalue pair at distance 1e-6 from the imaginary axis, condition ~1e7) makes the
+  // correction large.
+  struct Case { const char* name; Eigen::MatrixXd A; };
+  Eigen::MatrixXd near = hurwitz_pairs(24, 5);
+  near += (std::abs(Eigen::EigenSolver<Eigen::MatrixXd>(near).eigenvalues().real().maxCoeff()) -
+           1e-6) * Eigen::MatrixXd::Identity(24, 24);
+  const std::vector<Case> cases = {{"dense 24", hurwitz_dense(24, 3)},
+                                   {"dense 60", hurwitz_dense(60, 42)},
+                                   {"pairs 40", hurwitz_pairs(40, 9)},
+                                   {"near-singular 24", near}};
+  for (const Case& c : cases)
+    for (int steps : {1, 2, 3}) {
+      const int n = static_cast<int>(c.A.rows());
+      const Eigen::MatrixXd Q = spd(n, 11);
+      ermcsi::LyapunovOptions o;
+      o.refinement_steps = steps;
+      auto s = ermcsi::solve_lyapunov(c.A, Q, o);
+      REQUIRE(s.ok());
+      INFO(c.name << ", steps " << steps << ", condition " << s->condition);
+      CHECK(s->refinement_steps == steps);
+      const double r = residual_quad(c.A, s->P, 0.5 * (Q + Q.transpose()));
+      // 0.2 %: the shortcut's own bound is 0.1 %; the long-double pass's rounding errors
+      // (~2^-64‖A‖‖P‖ each, random in sign) are ~1e-4 of these residuals (relative residuals
+      // 6e-18 to 9e-18). Measured: at most 1.7e-4 over these twelve solves.
+      CHECK(std::abs(s->residual - r) <= 2e-3 * r);
+    }
+}
+#endif
 
 TEST_CASE("Lyapunov symmetric condition estimate: a lower bound of the exact symmetric 1-norm, "
           "and within a factor n of 1/sep",
