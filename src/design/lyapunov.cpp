@@ -30,10 +30,13 @@ constexpr int kSmallOrder = 8;
 
 // From this order on, the heap path solves only one triangle of the symmetric equation (the
 // symmetric half solves of Kernel, SLICOT SB03MY's scheme), estimates the condition on the
-// operator restricted to symmetric matrices (SB03QY's), forms its long-double residuals with the
-// dot kernel below instead of Eigen's long-double products, and takes the real Schur form from
-// LAPACK when the build was configured with ERMCSI_WITH_LAPACK=ON. Below 16 nothing changes, so
-// the paper's 4x4 design and the shipped robots' 12- and 14-state designs stay bit-identical.
+// operator restricted to symmetric matrices (SB03QY's), forms the long-double residual each
+// refinement step solves against with the dot kernel below instead of Eigen's long-double
+// products (the residual reported after the last step is updated from it exactly, see
+// refine_update_with_residual, or recomputed when its bound is loose), and takes the real Schur
+// form from LAPACK when the build was configured with ERMCSI_WITH_LAPACK=ON. Below 16 nothing
+// changes, so the paper's 4x4 design and the shipped robots' 12- and 14-state designs stay
+// bit-identical.
 // LAPACK is off by default because it is not faster here: Schur form alone, -O3, one process,
 // n = 16 / 60 / 100: Eigen's RealSchur 30 µs / 0.85 ms / 4.9 ms, dgehrd + dorghr + dhseqr with
 // reference LAPACK 3.11 34 µs / 1.33 ms / 6.2 ms, with ATLAS 52 µs / 1.07 ms / 5.3 ms (OpenBLAS
