@@ -609,6 +609,30 @@ double condition_exact(const Eigen::MatrixXd& A, LyapunovSolution* s) {
   return s->sep > 0.0 ? 1.0 / s->sep : std::numeric_limits<double>::infinity();
 }
 
+// The relative residual ‖R‖_F/(2‖A‖_F‖P‖_F + ‖Q‖_F) and the condition
+// ‖Ω⁻¹‖·(2‖A‖‖P‖ + ‖Q‖)/‖P‖ of a finished solve (s->residual set), with ‖Ω⁻¹‖ exact up to
+// kronecker_max_order and from `estimate` (an Expected<double> of ‖Ω⁻¹‖₁) above it. The norms
+// come from the caller, each path computing them on its own storage kind.
+template <typename Estimate>
+Status set_conditioning(const Eigen::MatrixXd& A, double a_norm, double p_norm, double q_norm,
+                        const LyapunovOptions& options, Estimate&& estimate,
+                        LyapunovSolution* s) {
+  const double denom = 2.0 * a_norm * p_norm + q_norm;
+  s->relative_residual = denom > 0.0 ? s->residual / denom : 0.0;
+  double inverse_norm = 0.0;
+  if (A.rows() <= options.kronecker_max_order) {
+    inverse_norm = condition_exact(A, s);
+  } else {
+    auto est = estimate();
+    if (!est) return est.error();
+    inverse_norm = *est;
+    s->sep = inverse_norm > 0.0 ? 1.0 / inverse_norm : 0.0;
+    s->condition_method = "1-norm estimate";
+  }
+  s->condition = p_norm > 0.0 ? inverse_norm * denom / p_norm : inverse_norm * 2.0 * a_norm;
+  return Status::Ok();
+}
+
 // Orders below kLargeOrder: the full equation, with the small (stack) or heap storage.
 template <int MaxN>
 Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
@@ -635,21 +659,8 @@ Expected<LyapunovSolution> solve_lyapunov_in(const Eigen::MatrixXd& A_in,
   const Mat P = 0.5 * (X + X.transpose());
   s.P = P;
   s.residual = K::residual_long_symmetric(A, P, Qs).norm();
-  const double pnorm = P.norm();
-  const double denom = 2.0 * A.norm() * pnorm + Qs.norm();
-  s.relative_residual = denom > 0.0 ? s.residual / denom : 0.0;
-
-  double inverse_norm = 0.0;
-  if (n <= options.kronecker_max_order) {
-    inverse_norm = condition_exact(A_in, &s);
-  } else {
-    auto est = k.estimate_inverse_norm1();
-    if (!est) return est.error();
-    inverse_norm = *est;
-    s.sep = inverse_norm > 0.0 ? 1.0 / inverse_norm : 0.0;
-    s.condition_method = "1-norm estimate";
-  }
-  s.condition = pnorm > 0.0 ? inverse_norm * denom / pnorm : inverse_norm * 2.0 * A.norm();
+  ERMCSI_RETURN_IF_ERROR(set_conditioning(A_in, A.norm(), P.norm(), Qs.norm(), options,
+                                          [&k] { return k.estimate_inverse_norm1(); }, &s));
   return s;
 }
 
@@ -707,21 +718,9 @@ Expected<LyapunovSolution> solve_large(const Eigen::MatrixXd& A, const Eigen::Ma
   s.P = X;
   if (!have_residual) residual_long_dots_symmetric(A, X, Qs, &R);
   s.residual = R.norm();
-  const double pnorm = X.norm();
-  const double denom = 2.0 * A.norm() * pnorm + Qs.norm();
-  s.relative_residual = denom > 0.0 ? s.residual / denom : 0.0;
-
-  double inverse_norm = 0.0;
-  if (n <= options.kronecker_max_order) {
-    inverse_norm = condition_exact(A, &s);
-  } else {
-    auto est = k.estimate_inverse_norm1_symmetric();
-    if (!est) return est.error();
-    inverse_norm = *est;
-    s.sep = inverse_norm > 0.0 ? 1.0 / inverse_norm : 0.0;
-    s.condition_method = "1-norm estimate";
-  }
-  s.condition = pnorm > 0.0 ? inverse_norm * denom / pnorm : inverse_norm * 2.0 * A.norm();
+  ERMCSI_RETURN_IF_ERROR(set_conditioning(A, A.norm(), X.norm(), Qs.norm(), options,
+                                          [&k] { return k.estimate_inverse_norm1_symmetric(); },
+                                          &s));
   return s;
 }
 
