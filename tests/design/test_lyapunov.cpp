@@ -7,6 +7,7 @@
 #include <random>
 
 #include "ermcsi/design/lyapunov.h"
+#include "support/random_matrices.h"
 
 using ermcsi::solve_lyapunov;
 using ermcsi::solve_lyapunov_kronecker;
@@ -15,42 +16,8 @@ namespace {
 
 double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
 
-// Dense Hurwitz matrix with prescribed spectrum: V diag-block(Λ) V⁻¹ with a well-conditioned
-// random V (orthogonal times a mild diagonal scaling), so cond stays moderate.
-Eigen::MatrixXd random_hurwitz(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::MatrixXd M(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) M(i, j) = g(rng);
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(M);
-  const Eigen::MatrixXd V = qr.householderQ();
-  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
-  std::uniform_real_distribution<double> u(0.2, 3.0);
-  for (int i = 0; i < n; i += 2) {
-    if (i + 1 < n) {  // complex pair −a ± bi
-      const double a = u(rng), b = u(rng);
-      L(i, i) = L(i + 1, i + 1) = -a;
-      L(i, i + 1) = b;
-      L(i + 1, i) = -b;
-    } else {
-      L(i, i) = -u(rng);
-    }
-  }
-  Eigen::MatrixXd S = Eigen::MatrixXd::Identity(n, n);
-  for (int i = 0; i < n; ++i) S(i, i) = 1.0 + 0.5 * i / n;
-  const Eigen::MatrixXd W = V * S;
-  return W * L * W.inverse();
-}
-
-Eigen::MatrixXd random_spd(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::MatrixXd M(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) M(i, j) = g(rng);
-  return M * M.transpose() + n * Eigen::MatrixXd::Identity(n, n);
-}
+using ermcsi_test::hurwitz_pairs;
+using ermcsi_test::random_spd;
 
 }  // namespace
 
@@ -87,7 +54,7 @@ TEST_CASE("SLICOT SB03QD example: A'X + XA = C", "[lyapunov]") {
 
 TEST_CASE("dense random 12x12 Hurwitz A agrees with the long-double Kronecker solve", "[lyapunov]") {
   for (unsigned seed : {1u, 2u, 3u}) {
-    const Eigen::MatrixXd A = random_hurwitz(12, seed);
+    const Eigen::MatrixXd A = hurwitz_pairs(12, seed);
     const Eigen::MatrixXd Q = random_spd(12, seed + 100);
     auto s = solve_lyapunov(A, Q);
     REQUIRE(s.ok());
@@ -104,7 +71,7 @@ TEST_CASE("dense random 12x12 Hurwitz A agrees with the long-double Kronecker so
 }
 
 TEST_CASE("1-norm condition estimate is within a factor n of the exact 2-norm value", "[lyapunov]") {
-  const Eigen::MatrixXd A = random_hurwitz(10, 7);
+  const Eigen::MatrixXd A = hurwitz_pairs(10, 7);
   const Eigen::MatrixXd Q = random_spd(10, 8);
   ermcsi::LyapunovOptions exact, estimate;
   exact.kronecker_max_order = 16;  // the default computes it exactly only up to n = 2
@@ -137,7 +104,7 @@ TEST_CASE("ill-conditioned problem is flagged by the condition estimate and stil
 }
 
 TEST_CASE("refinement never hurts and the unrefined solve is already accurate", "[lyapunov]") {
-  const Eigen::MatrixXd A = random_hurwitz(12, 11);
+  const Eigen::MatrixXd A = hurwitz_pairs(12, 11);
   const Eigen::MatrixXd Q = random_spd(12, 12);
   ermcsi::LyapunovOptions none;
   none.refinement_steps = 0;
@@ -272,7 +239,7 @@ TEST_CASE("lyap: a non-Hurwitz A is a verdict, a singular one an error", "[desig
 
 TEST_CASE("Lyapunov defaults: the exact Kronecker SVD up to n = 2 in solve_lyapunov, 16 in lyap",
           "[lyapunov]") {
-  const Eigen::MatrixXd A = random_hurwitz(4, 21);
+  const Eigen::MatrixXd A = hurwitz_pairs(4, 21);
   const Eigen::MatrixXd Q = random_spd(4, 22);
   auto s = solve_lyapunov(A, Q);
   auto l = ermcsi::lyap(A, Q);
@@ -295,7 +262,7 @@ TEST_CASE("Lyapunov: the small-storage path (n <= 8) and the heap path agree aro
   // n = 8 runs on fixed-capacity storage, n = 9 on the heap; each must match the long-double
   // Kronecker solve to the same 1e-13 as the 12x12 test above.
   for (int n : {7, 8, 9}) {
-    const Eigen::MatrixXd A = random_hurwitz(n, 30 + n);
+    const Eigen::MatrixXd A = hurwitz_pairs(n, 30 + n);
     const Eigen::MatrixXd Q = random_spd(n, 40 + n);
     auto s = solve_lyapunov(A, Q);
     auto k = solve_lyapunov_kronecker(A, Q);

@@ -16,56 +16,15 @@
 #include "design/lapack_schur.h"
 #include "design/lyapunov_internal.h"
 #include "ermcsi/design/lyapunov.h"
+#include "support/random_matrices.h"
 
 namespace {
 
 double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
 
-// Hurwitz A = W Λ W⁻¹ with Λ block diagonal: complex pairs −a ± bi (2x2 Schur blocks) and, for
-// odd n, one real eigenvalue; W orthogonal times a mild diagonal scaling (non-normal A).
-Eigen::MatrixXd hurwitz_pairs(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  std::uniform_real_distribution<double> u(0.2, 3.0);
-  Eigen::MatrixXd M(n, n), L = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) M(i, j) = g(rng);
-  const Eigen::MatrixXd V = Eigen::HouseholderQR<Eigen::MatrixXd>(M).householderQ();
-  for (int i = 0; i < n; i += 2) {
-    if (i + 1 < n) {
-      const double a = u(rng), b = u(rng);
-      L(i, i) = L(i + 1, i + 1) = -a;
-      L(i, i + 1) = b;
-      L(i + 1, i) = -b;
-    } else {
-      L(i, i) = -u(rng);
-    }
-  }
-  Eigen::VectorXd s(n);
-  for (int i = 0; i < n; ++i) s(i) = 1.0 + 0.5 * i / n;
-  const Eigen::MatrixXd W = V * s.asDiagonal();
-  return W * L * W.inverse();
-}
-
-// Dense Gaussian A shifted into the left half plane (mixed real and complex eigenvalues), as
-// bench_lyapunov's 60x60 case.
-Eigen::MatrixXd hurwitz_dense(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::MatrixXd M(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) M(i, j) = g(rng) / std::sqrt(double(n));
-  return M - 2.0 * Eigen::MatrixXd::Identity(n, n);
-}
-
-Eigen::MatrixXd spd(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::MatrixXd M(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) M(i, j) = g(rng);
-  return M * M.transpose() + n * Eigen::MatrixXd::Identity(n, n);
-}
+using ermcsi_test::hurwitz_dense;
+using ermcsi_test::hurwitz_pairs;
+using ermcsi_test::random_spd;
 
 const char* expected_schur() { return ermcsi::lapack::available() ? "lapack dhseqr" : "eigen"; }
 
@@ -82,7 +41,7 @@ TEST_CASE("Lyapunov large path: residual and symmetry at n 16-100, and in LAPACK
     for (int kind = 0; kind < 2; ++kind) {
       const unsigned seed = 500u + 7u * static_cast<unsigned>(n) + static_cast<unsigned>(kind);
       const Eigen::MatrixXd A = kind == 0 ? hurwitz_pairs(n, seed) : hurwitz_dense(n, seed);
-      const Eigen::MatrixXd Q = spd(n, seed + 1);
+      const Eigen::MatrixXd Q = random_spd(n, seed + 1);
       auto s = ermcsi::solve_lyapunov(A, Q);
       auto e = ermcsi::detail::solve_lyapunov_eigen_schur(A, Q);
       REQUIRE((s.ok() && e.ok()));
@@ -106,7 +65,7 @@ TEST_CASE("Lyapunov large path: residual and symmetry at n 16-100, and in LAPACK
 TEST_CASE("Lyapunov large path: agrees with the long-double Kronecker solve at n = 16",
           "[lyapunov]") {
   const Eigen::MatrixXd A = hurwitz_pairs(16, 71);
-  const Eigen::MatrixXd Q = spd(16, 72);
+  const Eigen::MatrixXd Q = random_spd(16, 72);
   auto s = ermcsi::solve_lyapunov(A, Q);
   auto k = ermcsi::solve_lyapunov_kronecker(A, Q);
   REQUIRE((s.ok() && k.ok()));
@@ -121,7 +80,7 @@ TEST_CASE("Lyapunov large path: the residual dot kernels match Eigen's long-doub
   using LMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   for (int n : {16, 61}) {  // even and odd n (the kernels pair up columns)
     const Eigen::MatrixXd A = hurwitz_dense(n, 90 + n);
-    const Eigen::MatrixXd Q = spd(n, 91 + n);
+    const Eigen::MatrixXd Q = random_spd(n, 91 + n);
     auto s = ermcsi::solve_lyapunov(A, Q);
     REQUIRE(s.ok());
     const LMatrix Al = A.cast<long double>(), Pl = s->P.cast<long double>();

@@ -17,6 +17,7 @@
 #include "design/francis_schur.h"
 #include "design/lyapunov_internal.h"
 #include "ermcsi/design/lyapunov.h"
+#include "support/random_matrices.h"
 
 namespace {
 
@@ -41,50 +42,9 @@ double residual_quad(const Eigen::MatrixXd& A, const Eigen::MatrixXd& P, const E
 }
 #endif
 
-// Dense Gaussian A shifted into the left half plane (real and complex eigenvalues), as
-// bench_lyapunov's 60x60 case.
-Eigen::MatrixXd hurwitz_dense(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::MatrixXd M(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) M(i, j) = g(rng) / std::sqrt(double(n));
-  return M - 2.0 * Eigen::MatrixXd::Identity(n, n);
-}
-
-// A = W Λ W⁻¹, Λ with complex pairs −a ± bi, W orthogonal times a mild scaling (non-normal A).
-Eigen::MatrixXd hurwitz_pairs(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  std::uniform_real_distribution<double> u(0.2, 3.0);
-  Eigen::MatrixXd M(n, n), L = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) M(i, j) = g(rng);
-  const Eigen::MatrixXd V = Eigen::HouseholderQR<Eigen::MatrixXd>(M).householderQ();
-  for (int i = 0; i < n; i += 2) {
-    if (i + 1 < n) {
-      const double a = u(rng), b = u(rng);
-      L(i, i) = L(i + 1, i + 1) = -a;
-      L(i, i + 1) = b;
-      L(i + 1, i) = -b;
-    } else {
-      L(i, i) = -u(rng);
-    }
-  }
-  Eigen::VectorXd s(n);
-  for (int i = 0; i < n; ++i) s(i) = 1.0 + 0.5 * i / n;
-  const Eigen::MatrixXd W = V * s.asDiagonal();
-  return W * L * W.inverse();
-}
-
-Eigen::MatrixXd spd(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::MatrixXd M(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) M(i, j) = g(rng);
-  return M * M.transpose() + n * Eigen::MatrixXd::Identity(n, n);
-}
+using ermcsi_test::hurwitz_dense;
+using ermcsi_test::hurwitz_pairs;
+using ermcsi_test::random_spd;
 
 // I⊗Mᵀ + Mᵀ⊗I: vec(MᵀX + XM) for column-major vec.
 Eigen::MatrixXd kronecker(const Eigen::MatrixXd& M) {
@@ -136,7 +96,7 @@ TEST_CASE("Lyapunov half solve: agrees with the long-double Kronecker solve at n
     for (int kind = 0; kind < 2; ++kind) {
       const unsigned seed = 900u + 3u * static_cast<unsigned>(n) + static_cast<unsigned>(kind);
       const Eigen::MatrixXd A = kind == 0 ? hurwitz_pairs(n, seed) : hurwitz_dense(n, seed);
-      const Eigen::MatrixXd Q = spd(n, seed + 1);
+      const Eigen::MatrixXd Q = random_spd(n, seed + 1);
       for (int steps : {0, 1}) {
         ermcsi::LyapunovOptions o;
         o.refinement_steps = steps;
@@ -199,7 +159,7 @@ TEST_CASE("Lyapunov large path: the reported residual after 1-3 refinement steps
   for (const Case& c : cases)
     for (int steps : {1, 2, 3}) {
       const int n = static_cast<int>(c.A.rows());
-      const Eigen::MatrixXd Q = spd(n, 11);
+      const Eigen::MatrixXd Q = random_spd(n, 11);
       ermcsi::LyapunovOptions o;
       o.refinement_steps = steps;
       auto s = ermcsi::solve_lyapunov(c.A, Q, o);
@@ -220,7 +180,7 @@ TEST_CASE("Lyapunov symmetric condition estimate: a lower bound of the exact sym
           "[lyapunov]") {
   for (int n : {16, 18}) {
     const Eigen::MatrixXd A = n == 16 ? hurwitz_pairs(n, 5) : hurwitz_dense(n, 6);
-    const Eigen::MatrixXd Q = spd(n, 7);
+    const Eigen::MatrixXd Q = random_spd(n, 7);
     auto s = ermcsi::solve_lyapunov(A, Q);
     REQUIRE(s.ok());
     REQUIRE(s->condition_method == "1-norm estimate");
@@ -330,10 +290,10 @@ TEST_CASE("Lyapunov large path: the per-thread workspaces carry nothing from one
   // Same inputs, same outputs, bit for bit, whatever was solved in between on this thread: a
   // different order, a refused (singular) problem, an order above the cached range.
   const Eigen::MatrixXd A = hurwitz_dense(60, 42);
-  const Eigen::MatrixXd Q = spd(60, 43);
+  const Eigen::MatrixXd Q = random_spd(60, 43);
   auto first = ermcsi::solve_lyapunov(A, Q);
   REQUIRE(first.ok());
-  REQUIRE(ermcsi::solve_lyapunov(hurwitz_pairs(17, 1), spd(17, 2)).ok());
+  REQUIRE(ermcsi::solve_lyapunov(hurwitz_pairs(17, 1), random_spd(17, 2)).ok());
   Eigen::MatrixXd S = -2.0 * Eigen::MatrixXd::Identity(20, 20);
   S(0, 0) = 1.0;
   S(1, 1) = -1.0;  // λ_0 + λ_1 = 0: singular
