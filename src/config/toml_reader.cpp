@@ -136,9 +136,8 @@ Error TableReader::locate(const Error& error) const {
     table = node->as_table();
     pos = end + 1;
   }
-  return Error{error.code, escape_control_chars(fmt::format("{}: {}: {}", location(node),
-                                                             join(prefix_, path),
-                                                             msg.substr(colon + 2)))};
+  return make_error(error.code, fmt::format("{}: {}: {}", location(node), join(prefix_, path),
+                                            msg.substr(colon + 2)));
 }
 
 Status TableReader::get_number(const std::string& key, double* out) const {

@@ -180,7 +180,7 @@ Status read_cost(const TableReader& t, CostWeights* w) {
 /// "parameter[k].lower", "optimizer.max_evals"); otherwise the error is prefixed by the file.
 Error locate_tuning_error(const Error& e, const std::optional<TableReader>& tune,
                           const std::string& path, const std::vector<std::string>& params) {
-  const Error unlocated{e.code, escape_control_chars(path + ": " + e.message)};  // a file name
+  const Error unlocated = make_error(e.code, path + ": " + e.message);  // a file name
   if (!tune) return unlocated;
   std::string m = e.message;
   const auto swap_prefix = [&](const std::string& from, const std::string& to) {
@@ -201,7 +201,7 @@ Error locate_tuning_error(const Error& e, const std::optional<TableReader>& tune
   const Error located = tune->locate(Error{e.code, m});
   if (located.message == m) return unlocated;
   return named.empty() ? located
-                       : Error{e.code, escape_control_chars(located.message + " (" + named + ")")};
+                       : make_error(e.code, located.message + " (" + named + ")");
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ Status require_int_within_limit(const std::string& field, long long value, long 
                                 long long limit, const char* constant) {
   const Status st = require_int_in_range(field, value, lower, limit);
   if (st.ok() || value < lower) return st;
-  return Error{st.code(), escape_control_chars(st.message() + raise_hint(constant))};
+  return make_error(st.code(), st.message() + raise_hint(constant));
 }
 
 }  // namespace ermcsi::limits

@@ -165,7 +165,7 @@ Expected<std::vector<double>> read_coefficient_argument(std::string_view text,
   if (!ref) return invalid_input(field + ": " + ref.message());
   if (!*ref) return parse_coefficient_list(text, field);
   auto v = read_mat_vector(**ref);
-  if (!v) return Error{v.error().code, escape_control_chars(field + ": " + v.message())};
+  if (!v) return make_error(v.error().code, field + ": " + v.message());
   return v;
 }
 

@@ -204,7 +204,7 @@ Expected<Eigen::MatrixXd> read_matrix_argument(const std::string& text, const st
   if (first != std::string::npos && text[first] == '[')
     return parse_matrix_text(text, field);  // errors read "--A:1: ..."
   auto m = read_matrix_file(text);
-  if (!m) return Error{m.error().code, escape_control_chars(field + ": " + m.message())};
+  if (!m) return make_error(m.error().code, field + ": " + m.message());
   return m;
 }
 

@@ -50,14 +50,19 @@ inline std::string escape_control_chars(std::string message) {
   return out;
 }
 
+/// An Error of `code` whose message is kept one printable line (escape_control_chars); every
+/// constructor below and each site that re-prefixes an existing error's message goes through it.
+inline Error make_error(ErrorCode code, std::string message) {
+  return {code, escape_control_chars(std::move(message))};
+}
 inline Error invalid_input(std::string message) {
-  return {ErrorCode::kInvalidInput, escape_control_chars(std::move(message))};
+  return make_error(ErrorCode::kInvalidInput, std::move(message));
 }
 inline Error io_error(std::string message) {
-  return {ErrorCode::kIoError, escape_control_chars(std::move(message))};
+  return make_error(ErrorCode::kIoError, std::move(message));
 }
 inline Error numerical_failure(std::string message) {
-  return {ErrorCode::kNumericalFailure, escape_control_chars(std::move(message))};
+  return make_error(ErrorCode::kNumericalFailure, std::move(message));
 }
 
 /// Success, or an Error.
