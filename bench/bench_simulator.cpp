@@ -26,6 +26,7 @@
 #include <iterator>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <fmt/compile.h>
 #include <fmt/format.h>
@@ -160,16 +161,29 @@ double cpu_seconds() {  // of the whole process (every thread)
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// Formatting and writing the CSV of the same run (20,001 rows x 21 columns).
-void csv_output(benchmark::State& state, bool with_fmt) {
+// The 20 s paper-normal type-2 run whose output the writers below time; nullopt once the
+// benchmark is marked skipped.
+std::optional<SimulationResult> output_run(benchmark::State& state) {
   auto r = simulate_paper(*builtin_scenario("paper-normal"),
                           ControllerSpec::paper(ControllerKind::kType2), SimulatorOptions{});
   if (!r.ok()) {
     state.SkipWithError(r.message().c_str());
-    return;
+    return std::nullopt;
   }
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "ermcsi-bench-simulator.csv").string();
+  return std::move(r).value();
+}
+
+std::string output_path(const char* extension) {
+  return (std::filesystem::temp_directory_path() /
+          (std::string("ermcsi-bench-simulator.") + extension))
+      .string();
+}
+
+// Formatting and writing the CSV of the same run (20,001 rows x 21 columns).
+void csv_output(benchmark::State& state, bool with_fmt) {
+  const std::optional<SimulationResult> r = output_run(state);
+  if (!r) return;
+  const std::string path = output_path("csv");
   using clock = std::chrono::steady_clock;
   const auto since = [](clock::time_point t0) {
     return std::chrono::duration<double>(clock::now() - t0).count();
@@ -205,14 +219,9 @@ void csv_output(benchmark::State& state, bool with_fmt) {
 
 // The MAT-file of the same run, as `simulate --mat` writes it.
 void mat_output(benchmark::State& state) {
-  auto r = simulate_paper(*builtin_scenario("paper-normal"),
-                          ControllerSpec::paper(ControllerKind::kType2), SimulatorOptions{});
-  if (!r.ok()) {
-    state.SkipWithError(r.message().c_str());
-    return;
-  }
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "ermcsi-bench-simulator.mat").string();
+  const std::optional<SimulationResult> r = output_run(state);
+  if (!r) return;
+  const std::string path = output_path("mat");
   double best = 1e300, best_cpu = 1e300;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
