@@ -7,16 +7,13 @@
 #include <string>
 
 #include "report/simulation_figures.h"
+#include "support/text_count.h"
 
 using namespace ermcsi;
 
 namespace {
 
-size_t count(const std::string& text, const std::string& what) {
-  size_t n = 0;
-  for (size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
+using ermcsi_test::count;
 
 // 5 s at 10 ms: a 1 x 4 K_F whose whole gain chatters by `scale` x (1 + sin) and whose
 // integrator part grows like `scale` x t.

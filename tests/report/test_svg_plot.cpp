@@ -7,15 +7,12 @@
 
 #include "ermcsi/report/markdown.h"
 #include "ermcsi/report/svg_plot.h"
+#include "support/text_count.h"
 
 using namespace ermcsi;
 
 namespace {
-size_t count(const std::string& text, const std::string& what) {
-  size_t n = 0;
-  for (size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
+using ermcsi_test::count;
 }  // namespace
 
 TEST_CASE("render_svg is deterministic, escapes text and never prints nan", "[report][svg]") {
